@@ -1,0 +1,169 @@
+"""Concurrent reductions against their serial answers: how many come back different.
+
+Mixed documents from the independent generators (tests/generators): equal-altitude groups with
+very different ``eop`` overrides on different dates, an arc-length night and a time-angle night
+(both with their own overrides). Each is reduced once, alone (the serial answer), then many times
+from several threads started together by a barrier; an answer is *wrong* when its JSON differs
+from the serial one in any byte. Printed: wrong/total, and the worst equal-altitude longitude
+error [″]. The naive way (one reduction at a time) is the serial pass, timed for the ratio.
+
+    .venv/bin/python bench/concurrency.py            # in process, reduce_document in threads
+    .venv/bin/python bench/concurrency.py --server   # also POST /api/v1/reductions to `starcal serve`
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from datetime import UTC, datetime
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
+
+from generators import equal_altitude_truth as gen  # noqa: E402
+from generators.arc_truth import make_night  # noqa: E402
+from starcal.reductions import reduce_document  # noqa: E402
+
+ADMIN_PASSWORD = "bench-admin-password-1"
+
+
+def documents() -> list[dict]:
+    """Four equal-altitude groups (two dates × two EOP overrides 0.6″ apart), an arc night, a
+    time-angle night."""
+    docs = []
+    for k, start in enumerate((datetime(2024, 3, 10, 12, 30, tzinfo=UTC),
+                               datetime(2019, 9, 2, 15, 0, tzinfo=UTC))):
+        for dut1_s, xp_arcsec, yp_arcsec in ((0.21, 0.30, 0.10), (-0.35, -0.30, 0.55)):
+            truth = gen.with_truth(gen.Truth(), dut1_s=dut1_s, xp_arcsec=xp_arcsec, yp_arcsec=yp_arcsec)
+            docs.append(gen.make_document(truth, [start], seed=11 + k, n_stars=14, per_star=12))
+    docs.append(make_night(5, n_pairs=10, give_eop=True).doc)
+    docs.append(make_night(8, method="time_angle", site_error_deg=0.0, give_eop=True).doc)
+    return docs
+
+
+def canonical(report: dict) -> str:
+    return json.dumps(report, sort_keys=True)
+
+
+def longitude_error_arcsec(report: dict, serial: dict) -> float:
+    if report.get("method") != "equal_altitude":
+        return 0.0
+    return abs(report["longitude_deg"] - serial["longitude_deg"]) * 3600.0
+
+
+def run_threads(reduce_one, docs: list[dict], serial: list[str], threads: int, rounds: int):
+    """Every thread reduces every document ``rounds`` times, all started by one barrier."""
+    barrier = threading.Barrier(threads)
+    parsed = [json.loads(s) for s in serial]
+
+    def worker(w: int) -> tuple[int, int, float]:
+        barrier.wait()
+        wrong = total = 0
+        worst = 0.0
+        for r in range(rounds):
+            for j in range(len(docs)):
+                i = (j + w + r) % len(docs)  # threads hold different documents at the same moment
+                got = reduce_one(docs[i])
+                total += 1
+                if canonical(got) != serial[i]:
+                    wrong += 1
+                    worst = max(worst, longitude_error_arcsec(got, parsed[i]))
+        return wrong, total, worst
+
+    with ThreadPoolExecutor(threads) as pool:
+        out = list(pool.map(worker, range(threads)))
+    return sum(o[0] for o in out), sum(o[1] for o in out), max(o[2] for o in out)
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def through_server(docs: list[dict], serial: list[str], threads: int, rounds: int) -> None:
+    import httpx
+
+    with tempfile.TemporaryDirectory() as data_dir:
+        port = _free_port()
+        env = {**os.environ, "STARCAL_DATA_DIR": data_dir, "STARCAL_ADMIN_PASSWORD": ADMIN_PASSWORD,
+               "STARCAL_SECRET_KEY": "bench-secret-key-0123456789abcdef0123", "STARCAL_PORT": str(port),
+               "STARCAL_HOST": "127.0.0.1"}
+        env.pop("STARCAL_DATABASE_URL", None)
+        log = open(Path(data_dir) / "server.log", "wb")  # noqa: SIM115 (closed below)
+        proc = subprocess.Popen([sys.executable, "-m", "starcal.cli", "serve", "--port", str(port)],
+                                env=env, stdout=log, stderr=subprocess.STDOUT)
+        url = f"http://127.0.0.1:{port}"
+        try:
+            deadline = time.monotonic() + 120
+            while True:
+                try:
+                    if httpx.get(f"{url}/api/v1/health", timeout=2).status_code == 200:
+                        break
+                except httpx.HTTPError:
+                    pass
+                if proc.poll() is not None or time.monotonic() > deadline:
+                    raise SystemExit("starcal serve did not start:\n"
+                                     + (Path(data_dir) / "server.log").read_text()[-3000:])
+                time.sleep(0.25)
+            token = httpx.post(f"{url}/api/v1/auth/token",
+                               data={"username": "admin", "password": ADMIN_PASSWORD}).json()["access_token"]
+            local = threading.local()
+
+            def post(doc: dict) -> dict:
+                if not hasattr(local, "client"):
+                    local.client = httpx.Client(base_url=url, timeout=300,
+                                                headers={"Authorization": f"Bearer {token}"})
+                r = local.client.post("/api/v1/reductions", json=doc)
+                r.raise_for_status()
+                return r.json()
+
+            # the server's serial answers (its catalog depth may differ from in-process defaults)
+            served = [canonical(post(d)) for d in docs]
+            same = sum(a == b for a, b in zip(served, serial, strict=True))
+            wrong, total, worst = run_threads(post, docs, served, threads, rounds)
+            print(f"  through starcal serve, {threads} client threads: {wrong}/{total} wrong "
+                  f"(worst equal-altitude longitude error {worst:.3f}\"); serial server answers equal "
+                  f"to in-process ones: {same}/{len(docs)}")
+        finally:
+            proc.terminate()
+            proc.wait(timeout=30)
+            log.close()
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--threads", type=int, default=4)
+    ap.add_argument("--rounds", type=int, default=2)
+    ap.add_argument("--server", action="store_true", help="also through a starcal serve subprocess")
+    args = ap.parse_args()
+    docs = documents()
+    reduce_document(docs[0])  # warm: catalog, EOP tables
+    t0 = time.perf_counter()
+    serial = [canonical(reduce_document(d)) for d in docs]
+    serial_s = time.perf_counter() - t0
+    again = [canonical(reduce_document(d)) for d in docs]
+    assert again == serial, "serial reductions are not reproducible"
+    t0 = time.perf_counter()
+    wrong, total, worst = run_threads(reduce_document, docs, serial, args.threads, args.rounds)
+    threaded_s = time.perf_counter() - t0
+    print(f"concurrent reductions, {len(docs)} mixed documents (equal altitude × 4 EOP/date, arc, "
+          "time angle)")
+    print(f"  in process, {args.threads} threads × {args.rounds} rounds: {wrong}/{total} wrong "
+          f"(worst equal-altitude longitude error {worst:.3f}\")")
+    print(f"  time per reduction: serial {serial_s / len(docs) * 1000:.0f} ms, in threads "
+          f"{threaded_s / total * 1000:.0f} ms (ratio {threaded_s / total / (serial_s / len(docs)):.2f})")
+    if args.server:
+        through_server(docs, serial, args.threads * 2, args.rounds)
+
+
+if __name__ == "__main__":
+    main()

@@ -176,9 +176,9 @@ def arc_ephemeris(
         "n_times": int(offsets.size),
         "end_utc": _iso(start + TimeDelta(offsets[-1], format="sec")),
         "interpolation": "4-point Lagrange on the unit vectors (x north, y east, z up)",
-        "theory": ("topocentric unrefracted directions (astropy AltAz with zero pressure, IAU "
-                   "2006/2000A, diurnal aberration and polar motion included): the compensated "
-                   "mode's theory"),
+        "theory": ("topocentric unrefracted directions (ERFA apco/atioq as astropy AltAz, zero "
+                   "pressure, IAU 2006/2000A, diurnal aberration and polar motion included): the "
+                   "compensated mode's theory"),
         "site": {"latitude_deg": site.latitude_deg, "longitude_deg": site.longitude_deg,
                  "height_m": site.height_m},
         "targets": [
@@ -234,7 +234,8 @@ def plan_arc_length(
     offsets = _grid(o.window_s, o.grid_step_s)
     az, el, eo = _stars_by_grid(sub, start, offsets, site, eop_dir=eop_dir)
     mid = start + TimeDelta(o.window_s / 2.0, format="sec")
-    ra, dec, _ = apparent_places(sub, mid + TimeDelta(np.zeros(len(sub)), format="sec"))
+    ra, dec, _ = apparent_places(sub, mid + TimeDelta(np.zeros(len(sub)), format="sec"),
+                                 eop_dir=eop_dir)
     el_deg = np.degrees(el)
     polaris_el_deg = el_deg[0]
     in_band = np.all((el_deg >= o.min_elevation_deg) & (el_deg <= o.max_elevation_deg), axis=1)
@@ -337,6 +338,7 @@ def plan_equal_altitude(
     options: EqualAltitudePlanOptions | None = None,
     catalog: Catalog | None = None,
     meteo: Meteo | None = None,
+    eop_dir=None,
 ) -> dict:
     """Stars crossing ``altitude_deg`` (as read) within the window, balanced over quadrants."""
     o = options or EqualAltitudePlanOptions()
@@ -366,7 +368,7 @@ def plan_equal_altitude(
     cand = cand[reach]
     sub = cat.take(cand)
     offsets = _grid(o.window_s, o.grid_step_s)
-    _az, el, eo = _stars_by_grid(sub, start, offsets, site)
+    _az, el, eo = _stars_by_grid(sub, start, offsets, site, eop_dir=eop_dir)
     f = el - h_true
     cross = (f[:, :-1] * f[:, 1:] <= 0.0) & (f[:, :-1] != f[:, 1:])
     has = cross.any(axis=1)
@@ -378,9 +380,9 @@ def plan_equal_altitude(
     t_s = offsets[seg] + step * f0 / (f0 - f1)
     stars = sub.take(rows)
     for _ in range(2):  # Newton refinement, vectorized over all crossing stars
-        op = observed_places(stars, start + TimeDelta(t_s, format="sec"), site)
+        op = observed_places(stars, start + TimeDelta(t_s, format="sec"), site, eop_dir=eop_dir)
         t_s = t_s + (h_true - op.elevation_unrefracted_rad) / rate
-    op = observed_places(stars, start + TimeDelta(t_s, format="sec"), site)
+    op = observed_places(stars, start + TimeDelta(t_s, format="sec"), site, eop_dir=eop_dir)
     max_rate = OMEGA_RAD_S * np.cos(phi)
     ok = (t_s >= 0.0) & (t_s <= o.window_s) & (np.abs(rate) >= o.min_rate_fraction * max_rate)
     az_deg = np.degrees(op.azimuth_rad) % 360.0

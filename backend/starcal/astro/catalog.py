@@ -12,7 +12,6 @@ from __future__ import annotations
 import csv
 import io
 import math
-import warnings
 from dataclasses import dataclass, field, fields, replace
 from pathlib import Path
 
@@ -80,13 +79,15 @@ def propagate(cat: Catalog, tt_jd1: np.ndarray, tt_jd2: np.ndarray) -> tuple[np.
     pmr = cat.pmra_cosdec_masyr * MAS_TO_RAD / np.where(cosd == 0.0, 1e-12, cosd)
     pmd = cat.pmdec_masyr * MAS_TO_RAD
     px_arcsec = np.maximum(cat.parallax_mas, 0.0) / 1000.0
-    with warnings.catch_warnings():
-        # "distance overridden": pmsafe puts stars of zero parallax far away, as intended
-        warnings.simplefilter("ignore", erfa.ErfaWarning)
-        ra, dec, _pmr, _pmd, px, _rv = erfa.pmsafe(
-            cat.ra_rad, cat.dec_rad, pmr, pmd, px_arcsec, cat.rv_kms,
-            cat.epoch_jd_tt, 0.0, tt_jd1, tt_jd2,
-        )
+    # the raw ufunc returns pmsafe's status instead of warning: "distance overridden" (stars of
+    # zero parallax put far away) is intended, and silencing a warning would change the
+    # process-global warning filters under concurrent reductions
+    ra, dec, _pmr, _pmd, px, _rv, status = erfa.ufunc.pmsafe(
+        cat.ra_rad, cat.dec_rad, pmr, pmd, px_arcsec, cat.rv_kms,
+        cat.epoch_jd_tt, 0.0, tt_jd1, tt_jd2,
+    )
+    if np.any(status < 0):
+        raise ValueError("erfa.pmsafe failed (status -1: system error)")
     return ra, dec, px
 
 

@@ -8,7 +8,9 @@ Sources, in order of preference for each instant:
 
 Instants past the end of every table get the table's last (predicted) value and an
 explicit warning that is carried into every result: never a silent zero, never a crash.
-astropy is told never to download (DESIGN §3).
+astropy is told never to download (DESIGN §3). The values are returned as arrays owned by
+the caller (:class:`EarthOrientation`) and reach ERFA as arguments (:mod:`.places`), never
+through astropy's process-global IERS table, so concurrent reductions stay independent.
 """
 
 from __future__ import annotations
@@ -16,7 +18,6 @@ from __future__ import annotations
 import contextlib
 import json
 import shutil
-import warnings as warnings_mod
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
@@ -27,13 +28,15 @@ import numpy as np
 from astropy.table import QTable
 from astropy.time import Time
 from astropy.utils import iers
-from erfa import ErfaWarning
 
 from ..errors import InputError
 
 iers.conf.auto_download = False
 iers.conf.auto_max_age = None
-iers.conf.iers_degraded_accuracy = "warn"
+# StarCal asks the tables for instants past their end on purpose and states that fact itself
+# (``warnings`` of every result); astropy's own warning would need the process-global warning
+# filters changed during each computation, which concurrent reductions must not do.
+iers.conf.iers_degraded_accuracy = "ignore"
 
 #: astropy IERS status codes
 _MEASURED = (iers.FROM_IERS_B, iers.FROM_IERS_A)
@@ -107,9 +110,9 @@ class EarthOrientation:
     def resolved_table(self, utc: Time) -> QTable:
         """A daily IERS table holding these values, for astropy's polar-motion lookup.
 
-        astropy reads xp, yp from its active IERS table, not from ``Time`` (DESIGN §3);
-        this table makes it use ours: the same sources, overrides and edge clamping, on
-        whole-day nodes (astropy's IERS interpolation searches on the integer MJD).
+        Only for :func:`applied` (astropy frames outside StarCal's own computations, which pass
+        the values to ERFA directly: :mod:`.places`). The same sources, overrides and edge
+        clamping, on whole-day nodes (astropy's IERS interpolation searches on the integer MJD).
         """
         mjd = np.atleast_1d(Time(utc, scale="utc").mjd)
         nodes = np.arange(np.floor(mjd.min()) - 2.0, np.ceil(mjd.max()) + 3.0)
@@ -236,13 +239,10 @@ def earth_orientation(
 ) -> EarthOrientation:
     """UT1−UTC and polar motion at each instant of ``utc`` (vectorized).
 
-    astropy's own range warnings are silenced here: StarCal states the same fact in
-    ``warnings``, which every report carries.
+    The values are plain arrays owned by the result: :mod:`.places` passes them to ERFA with
+    each call, so concurrent reductions with different tables or overrides stay independent.
     """
-    with warnings_mod.catch_warnings():
-        warnings_mod.simplefilter("ignore", iers.IERSDegradedAccuracyWarning)
-        warnings_mod.simplefilter("ignore", ErfaWarning)
-        return _earth_orientation(utc, override, eop_dir)
+    return _earth_orientation(utc, override, eop_dir)
 
 
 def _earth_orientation(
@@ -356,7 +356,10 @@ def _assign(target: np.ndarray, todo: np.ndarray, ok: np.ndarray, values) -> Non
 @contextlib.contextmanager
 def applied(eo: EarthOrientation, utc: Time) -> Iterator[Time]:
     """Context in which astropy uses exactly ``eo``: yields ``utc`` carrying our UT1−UTC,
-    with our polar motion installed as astropy's active IERS table."""
+    with our polar motion installed as astropy's active IERS table.
+
+    That table is process-global: one thread at a time (interactive astropy use). StarCal's
+    places never use this; they pass UT1−UTC, xp, yp to ERFA per call (:mod:`.astrom`)."""
     t = Time(utc, scale="utc", precision=6)
     t.delta_ut1_utc = np.broadcast_to(eo.dut1_s, np.shape(t.jd1))
     with iers.earth_orientation_table.set(eo.resolved_table(t)):

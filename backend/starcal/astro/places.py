@@ -1,11 +1,13 @@
 """Apparent and observed places of N (star, instant) pairs in one vectorized call.
 
-Route: catalog → ``erfa.pmsafe`` (space motion to each instant) → astropy ICRS →
-``AltAz`` (IAU 2006/2000A, with diurnal aberration and polar motion) using astropy's
-``ErfaAstromInterpolator`` so that thousands of distinct instants cost one ERFA call
-per 5-minute support point, not one per sighting (error < 1 µas). Refraction is then
-applied with ERFA's own formula (:mod:`.refraction`). Earth orientation comes from
-:mod:`.eop` and is carried into the result.
+Route: catalog → ``erfa.pmsafe`` (space motion to each instant) → ERFA astrometry context
+(:mod:`.astrom`: ``erfa.apco``, IAU 2006/2000A, diurnal aberration and polar motion; Earth
+ephemeris and CIP interpolated between 5-minute support points from 64 instants on, error
+< 1 µas) → ``atciqz`` → ``erfa.atioq``: the chain of astropy's ``AltAz``, with UT1−UTC and
+polar motion passed per call from the caller's :class:`~.eop.EarthOrientation`, never
+through astropy's process-global IERS table, so concurrent reductions cannot disturb each
+other. Refraction is then applied with ERFA's own formula (:mod:`.refraction`), in one place
+(:func:`observed_places`). Earth orientation is carried into the result.
 """
 
 from __future__ import annotations
@@ -13,17 +15,19 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import astropy.units as u
+import erfa
 import numpy as np
-from astropy.coordinates import ICRS, TETE, AltAz, EarthLocation
-from astropy.coordinates.erfa_astrom import ErfaAstrom, ErfaAstromInterpolator, erfa_astrom
+from astropy.coordinates import EarthLocation
 from astropy.time import Time
 
+from . import astrom as astrom_mod
 from . import eop as eop_mod
 from .catalog import Catalog, propagate
 from .refraction import Meteo, refract_rad, unrefract_rad
+from .spherical import ARCSEC_PER_RAD
 
-#: Interpolation step of the ERFA astrometry parameters (astropy's documented default).
-INTERPOLATION_STEP = 300 * u.s
+#: Interpolation step of the ERFA astrometry parameters [s] (astropy's documented default).
+INTERPOLATION_STEP_S = 300.0
 #: Below this many instants, compute the astrometry at every instant.
 _INTERPOLATE_FROM_N = 64
 #: Stars without a usable parallax are put this far away (pc): direction unchanged.
@@ -63,19 +67,19 @@ class ObservedPlaces:
         return np.degrees(self.elevation_rad)
 
 
-def _icrs_at(stars: Catalog, utc: Time) -> ICRS:
-    tt = utc.tt
-    ra, dec, px = propagate(stars, tt.jd1, tt.jd2)
+def _bcrs_at(stars: Catalog, tt: tuple[np.ndarray, np.ndarray]):
+    """ICRS place of each star at its instant (pmsafe) and its distance [au]."""
+    ra, dec, px = propagate(stars, *tt)
     dist_pc = np.where(px > 0, 1.0 / np.where(px > 0, px, 1.0), _FAR_PC)
-    return ICRS(ra=ra * u.rad, dec=dec * u.rad, distance=dist_pc * u.pc)
-
-
-def _astrom(n: int):
-    return ErfaAstromInterpolator(INTERPOLATION_STEP) if n >= _INTERPOLATE_FROM_N else ErfaAstrom()
+    return ra, dec, dist_pc * astrom_mod.AU_PER_PC
 
 
 def _resolve_eop(utc, eo, override, eop_dir) -> eop_mod.EarthOrientation:
     return eo if eo is not None else eop_mod.earth_orientation(utc, override, eop_dir)
+
+
+def _per_instant(values: np.ndarray, shape: tuple) -> np.ndarray:
+    return np.broadcast_to(np.asarray(values, dtype=float), shape)
 
 
 def observed_places(
@@ -89,16 +93,22 @@ def observed_places(
 ) -> ObservedPlaces:
     """Observed Az/El of ``stars[i]`` at ``utc[i]`` seen from ``site`` (one call for all N).
 
+    UT1−UTC, xp, yp are ``eo``'s (one value or one per instant), passed to ERFA with the call.
     Without ``meteo`` the elevation is topocentric and unrefracted.
     """
     utc = Time(utc, scale="utc")
     eo = _resolve_eop(utc, eo, override, eop_dir)
-    coords = _icrs_at(stars, utc)
-    with eop_mod.applied(eo, utc) as t, erfa_astrom.set(_astrom(t.size)):
-        frame = AltAz(obstime=t, location=site.location(), pressure=0 * u.hPa)
-        aa = coords.transform_to(frame)
-    az = np.asarray(aa.az.to_value(u.rad))
-    el_true = np.asarray(aa.alt.to_value(u.rad))
+    shape = np.shape(utc.jd1)
+    t = astrom_mod.instants(utc, _per_instant(eo.dut1_s, shape))
+    ra, dec, dist_au = _bcrs_at(stars, t.tt)
+    astrom = astrom_mod.observer_astrom(
+        t, np.radians(site.longitude_deg), np.radians(site.latitude_deg), site.height_m,
+        _per_instant(eo.xp_arcsec, shape) / ARCSEC_PER_RAD,
+        _per_instant(eo.yp_arcsec, shape) / ARCSEC_PER_RAD,
+        INTERPOLATION_STEP_S if utc.size >= _INTERPOLATE_FROM_N else None,
+    )
+    az, el_true = astrom_mod.cirs_to_observed(*astrom_mod.bcrs_to_cirs(ra, dec, dist_au, astrom),
+                                              astrom)
     if meteo is None:
         el_obs = el_true
     else:
@@ -113,27 +123,28 @@ def apparent_places(
     override: eop_mod.EopOverride | None = None,
     eop_dir=None,
 ) -> tuple[np.ndarray, np.ndarray, eop_mod.EarthOrientation]:
-    """Geocentric apparent places of date (true equator and equinox, astropy TETE).
+    """Geocentric apparent places of date (true equator and equinox, as astropy's TETE).
 
-    Returns (ra_rad, dec_rad, eop). Aberration, light deflection, precession-nutation
-    IAU 2006/2000A; no diurnal terms (those need a site: see :func:`observed_places`).
+    Returns (ra_rad, dec_rad, eop). GCRS place by ``erfa.apcs`` (aberration, light deflection),
+    rotated by the IAU 2006/2000A bias-precession-nutation matrix ``erfa.pnm06a``; no diurnal
+    terms (those need a site: see :func:`observed_places`). A geocentric place does not depend
+    on Earth orientation; ``eop`` is returned for the report's provenance.
     """
     utc = Time(utc, scale="utc")
     eo = _resolve_eop(utc, eo, override, eop_dir)
-    coords = _icrs_at(stars, utc)
-    with eop_mod.applied(eo, utc) as t:
-        app = coords.transform_to(TETE(obstime=t))
-    return (
-        np.asarray(app.ra.to_value(u.rad)),
-        np.asarray(app.dec.to_value(u.rad)),
-        eo,
-    )
+    t = astrom_mod.instants(utc, _per_instant(eo.dut1_s, np.shape(utc.jd1)))
+    ra, dec, dist_au = _bcrs_at(stars, t.tt)
+    gra, gdec = astrom_mod.bcrs_to_cirs(ra, dec, dist_au, astrom_mod.geocentric_astrom(t))
+    ra_app, dec_app = erfa.c2s(erfa.rxp(erfa.pnm06a(*t.tt), erfa.s2c(gra, gdec)))
+    return np.asarray(erfa.anp(ra_app)), np.asarray(dec_app), eo
 
 
 def gast_rad(utc: Time, eo: eop_mod.EarthOrientation) -> np.ndarray:
-    """Greenwich apparent sidereal time (IAU 2006/2000A, erfa.gst06a) from UTC + (UT1−UTC)."""
-    with eop_mod.applied(eo, Time(utc, scale="utc")) as t:
-        return np.asarray(t.sidereal_time("apparent", "greenwich", model="IAU2006A").to_value(u.rad))
+    """Greenwich apparent sidereal time in [0, 2π) (IAU 2006/2000A, ``erfa.gst06a``) from UTC and
+    ``eo``'s UT1−UTC."""
+    utc = Time(utc, scale="utc")
+    t = astrom_mod.instants(utc, _per_instant(eo.dut1_s, np.shape(utc.jd1)))
+    return np.asarray(erfa.anp(erfa.gst06a(*t.ut1, *t.tt)))
 
 
 def unrefract_readings(

@@ -331,9 +331,10 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
             site_approximate=None if site_info is None else site_info["approximate"],
             site_source=None if site_info is None else site_info["source"],
             earth_rate_rad_s=OMEGA_RAD_S,
-            theory=("topocentric unrefracted directions of both stars at their own instants "
-                    "(astropy AltAz, IAU 2006/2000A, diurnal aberration included)" if mode == "compensated"
-                    else "geocentric apparent places of date (astropy TETE), sky rotation ignored"),
+            theory=("topocentric unrefracted directions of both stars at their own instants (ERFA "
+                    "apco/atioq as astropy AltAz, IAU 2006/2000A, diurnal aberration included)"
+                    if mode == "compensated"
+                    else "geocentric apparent places of date (ERFA, as astropy TETE), sky rotation ignored"),
             time_uncertainty_s=opts["time_uncertainty_s"] if mode == "compensated" else None,
         ),
     }

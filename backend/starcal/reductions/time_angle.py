@@ -95,8 +95,8 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
         "warnings": warnings,
         "provenance": provenance(
             ctx, r, site_approximate=False,
-            theory="observed places: astropy AltAz (IAU 2006/2000A, diurnal aberration, polar motion), "
-                   "refracted with each reading's meteo",
+            theory="observed places: ERFA apco/atioq as astropy AltAz (IAU 2006/2000A, diurnal "
+                   "aberration, polar motion), refracted with each reading's meteo",
         ),
     }
     if skipped:

@@ -7,7 +7,7 @@
   and, for equal altitude, the rule set's group limits the app warns against. The arc-length
   plan carries an ``ephemeris`` (topocentric unrefracted Az/El of Polaris and each planned
   star every 60 s, with the refraction model's inputs), from which the tablet computes
-  provisional pair residuals offline; it uses the server's EOP directory, as reductions do.
+  provisional pair residuals offline. Both plans use the server's EOP directory, as reductions do.
 """
 
 from __future__ import annotations
@@ -110,7 +110,7 @@ def _plan(body: PlanIn, eop_dir=None) -> dict:
         max_mag=5.0 if body.max_mag is None else body.max_mag, window_s=body.window_s,
         min_gap_s=body.min_gap_s,
     )
-    plan = plan_equal_altitude(site, t0, opts, meteo=meteo)
+    plan = plan_equal_altitude(site, t0, opts, meteo=meteo, eop_dir=eop_dir)
     rules = load_rule_set(body.rule_set or DEFAULT_RULE_SET, body.grade, field="rule_set")
     plan["rule_set"] = rules.describe()
     plan["rules"] = {

@@ -1,11 +1,12 @@
 """Concurrent reductions against their serial answers: how many come back different.
 
-Mixed documents from the independent generators (tests/generators): equal-altitude groups with
-very different ``eop`` overrides on different dates, an arc-length night and a time-angle night
-(both with their own overrides). Each is reduced once, alone (the serial answer), then many times
-from several threads started together by a barrier; an answer is *wrong* when its JSON differs
-from the serial one in any byte. Printed: wrong/total, and the worst equal-altitude longitude
-error [″]. The naive way (one reduction at a time) is the serial pass, timed for the ratio.
+Mixed documents from the independent generators (tests/generators/mixed_documents.py):
+equal-altitude groups with very different ``eop`` overrides on different dates and one from
+the bundled table, arc-length nights (compensated, classic, without a site) and a time-angle
+night. Each is reduced once, alone (the serial answer), then many times from several threads
+started together by a barrier; an answer is *wrong* when its JSON differs from the serial one
+in any byte. Printed: wrong/total, the worst equal-altitude longitude error [″], and the time
+per reduction in threads against one at a time (the naive way: a lock around every reduction).
 
     .venv/bin/python bench/concurrency.py            # in process, reduce_document in threads
     .venv/bin/python bench/concurrency.py --server   # also POST /api/v1/reductions to `starcal serve`
@@ -23,30 +24,19 @@ import tempfile
 import threading
 import time
 from concurrent.futures import ThreadPoolExecutor
-from datetime import UTC, datetime
 from pathlib import Path
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
-from generators import equal_altitude_truth as gen  # noqa: E402
-from generators.arc_truth import make_night  # noqa: E402
+from generators.mixed_documents import mixed_documents  # noqa: E402
 from starcal.reductions import reduce_document  # noqa: E402
 
 ADMIN_PASSWORD = "bench-admin-password-1"
 
 
 def documents() -> list[dict]:
-    """Four equal-altitude groups (two dates × two EOP overrides 0.6″ apart), an arc night, a
-    time-angle night."""
-    docs = []
-    for k, start in enumerate((datetime(2024, 3, 10, 12, 30, tzinfo=UTC),
-                               datetime(2019, 9, 2, 15, 0, tzinfo=UTC))):
-        for dut1_s, xp_arcsec, yp_arcsec in ((0.21, 0.30, 0.10), (-0.35, -0.30, 0.55)):
-            truth = gen.with_truth(gen.Truth(), dut1_s=dut1_s, xp_arcsec=xp_arcsec, yp_arcsec=yp_arcsec)
-            docs.append(gen.make_document(truth, [start], seed=11 + k, n_stars=14, per_star=12))
-    docs.append(make_night(5, n_pairs=10, give_eop=True).doc)
-    docs.append(make_night(8, method="time_angle", site_error_deg=0.0, give_eop=True).doc)
-    return docs
+    """tests/generators/mixed_documents.py, equal-altitude groups of 14 stars × 12 sightings."""
+    return mixed_documents(n_stars=14, per_star=12, n_pairs=10)
 
 
 def canonical(report: dict) -> str:
@@ -155,7 +145,7 @@ def main() -> None:
     t0 = time.perf_counter()
     wrong, total, worst = run_threads(reduce_document, docs, serial, args.threads, args.rounds)
     threaded_s = time.perf_counter() - t0
-    print(f"concurrent reductions, {len(docs)} mixed documents (equal altitude × 4 EOP/date, arc, "
+    print(f"concurrent reductions, {len(docs)} mixed documents (equal altitude × 5 EOP/date, arc × 3, "
           "time angle)")
     print(f"  in process, {args.threads} threads × {args.rounds} rounds: {wrong}/{total} wrong "
           f"(worst equal-altitude longitude error {worst:.3f}\")")

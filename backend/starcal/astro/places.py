@@ -107,8 +107,9 @@ def observed_places(
         _per_instant(eo.yp_arcsec, shape) / ARCSEC_PER_RAD,
         INTERPOLATION_STEP_S if utc.size >= _INTERPOLATE_FROM_N else None,
     )
-    az, el_true = astrom_mod.cirs_to_observed(*astrom_mod.bcrs_to_cirs(ra, dec, dist_au, astrom),
-                                              astrom)
+    ri, di = astrom_mod.bcrs_to_cirs(ra, dec, dist_au, astrom)
+    az, el_true = astrom_mod.cirs_to_observed(ri, di, astrom)
+    # refraction: applied here only, on the unrefracted elevation
     if meteo is None:
         el_obs = el_true
     else:

@@ -149,8 +149,10 @@ def main() -> None:
           "time angle)")
     print(f"  in process, {args.threads} threads × {args.rounds} rounds: {wrong}/{total} wrong "
           f"(worst equal-altitude longitude error {worst:.3f}\")")
-    print(f"  time per reduction: serial {serial_s / len(docs) * 1000:.0f} ms, in threads "
-          f"{threaded_s / total * 1000:.0f} ms (ratio {threaded_s / total / (serial_s / len(docs)):.2f})")
+    per_serial_s, per_threaded_s = serial_s / len(docs), threaded_s / total
+    print(f"  wall time per reduction: one at a time (the naive fix, a lock around every reduction) "
+          f"{per_serial_s * 1000:.0f} ms, in threads {per_threaded_s * 1000:.0f} ms "
+          f"(ratio {per_serial_s / per_threaded_s:.2f}x)")
     if args.server:
         through_server(docs, serial, args.threads * 2, args.rounds)
 

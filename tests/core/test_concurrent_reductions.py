@@ -5,9 +5,9 @@ or ``erfa_astrom`` state: mixed documents (tests/generators/mixed_documents.py: 
 ``eop`` overrides and tables, different dates; equal altitude, arc length compensated /
 classic / without a site, time angle) are reduced from several threads released together by
 a barrier, many times over, with the interpreter switching threads every 10 µs so that the
-threads interleave inside every ERFA step. Each answer must equal the document's serial
-answer byte for byte, and the serial places themselves follow ``erfa.atco13`` given each
-case's own UT1−UTC, xp, yp.
+threads interleave inside every ERFA step; the planners (with the arc plan's tablet ephemeris)
+join the race. Each answer must equal its serial answer byte for byte, and the serial places
+themselves follow ``erfa.atco13`` given each case's own UT1−UTC, xp, yp.
 """
 
 from __future__ import annotations
@@ -30,6 +30,7 @@ from starcal.astro.eop import EopOverride, earth_orientation
 from starcal.astro.places import Site, apparent_places, gast_rad, observed_places
 from starcal.astro.spherical import ARCSEC_PER_RAD
 from starcal.astro.stars import default_catalog
+from starcal.planning import ArcPlanOptions, EqualAltitudePlanOptions, plan_arc_length, plan_equal_altitude
 from starcal.reductions import reduce_document
 
 THREADS = 6
@@ -159,3 +160,23 @@ def test_astropy_process_global_state_is_neither_read_nor_replaced(documents, se
     assert answers == serial
     for got, want in zip(places, places_before, strict=True):
         assert all(np.array_equal(a, b) for a, b in zip(got, want, strict=True))
+
+
+def test_plans_and_their_ephemeris_in_threads_equal_their_serial_plans(documents, serial,
+                                                                       fine_thread_switching):
+    """The planners (tables on two dates, the arc plan's tablet ephemeris included) raced with
+    reductions that carry overrides."""
+    tasks = [
+        lambda: plan_arc_length(Site(40.0, 116.3, 50.0), Time("2026-12-14T13:00:00", scale="utc"),
+                                ArcPlanOptions(n_stars=6, window_s=1200.0)),
+        lambda: plan_equal_altitude(Site(-30.0, 20.0, 1000.0), Time("2017-04-01T20:00:00", scale="utc"),
+                                    EqualAltitudePlanOptions(n_stars=8, window_s=900.0)),
+        lambda: reduce_document(documents[0]),
+        lambda: reduce_document(documents[3]),
+    ]
+    alone = [_canonical(task()) for task in tasks]
+    assert alone[2:] == [serial[0], serial[3]]
+    assert json.loads(alone[0])["ephemeris"]["targets"][0]["hip"] == 11767
+    results = _race(lambda i: _canonical(tasks[i]()), len(tasks))
+    wrong = [i for i, got in results if got != alone[i]]
+    assert wrong == [], f"{len(wrong)}/{len(results)} concurrent plans or reductions differ ({set(wrong)})"

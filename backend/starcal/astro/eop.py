@@ -8,9 +8,7 @@ Sources, in order of preference for each instant:
 
 Instants past the end of every table get the table's last (predicted) value and an
 explicit warning that is carried into every result: never a silent zero, never a crash.
-astropy is told never to download (DESIGN §3). The values are returned as arrays owned by
-the caller (:class:`EarthOrientation`) and reach ERFA as arguments (:mod:`.places`), never
-through astropy's process-global IERS table, so concurrent reductions stay independent.
+astropy is told never to download (DESIGN §3).
 """
 
 from __future__ import annotations
@@ -110,9 +108,9 @@ class EarthOrientation:
     def resolved_table(self, utc: Time) -> QTable:
         """A daily IERS table holding these values, for astropy's polar-motion lookup.
 
-        Only for :func:`applied` (astropy frames outside StarCal's own computations, which pass
-        the values to ERFA directly: :mod:`.places`). The same sources, overrides and edge
-        clamping, on whole-day nodes (astropy's IERS interpolation searches on the integer MJD).
+        astropy reads xp, yp from its active IERS table, not from ``Time`` (DESIGN §3);
+        this table makes it use ours: the same sources, overrides and edge clamping, on
+        whole-day nodes (astropy's IERS interpolation searches on the integer MJD).
         """
         mjd = np.atleast_1d(Time(utc, scale="utc").mjd)
         nodes = np.arange(np.floor(mjd.min()) - 2.0, np.ceil(mjd.max()) + 3.0)

@@ -8,6 +8,7 @@ from pathlib import Path
 
 import astropy_iers_data
 import numpy as np
+import pytest
 from astropy.time import Time
 from generators.arc_truth import make_night
 from starcal.astro import eop as eop_mod
@@ -105,7 +106,9 @@ def test_reduction_with_an_imported_catalog(api):
     assert stored.status_code == 201, stored.text
     assert stored.json()["provenance"]["catalog"]["name"] == cat["name"]
     plain = api.client.post("/api/v1/reductions", json=night.doc, headers=obs).json()
-    assert stored.json()["report"]["pointing_error_arcsec"] == plain["pointing_error_arcsec"]
+    # the imported RAs went through degrees (CSV, database): up to 2e-16 rad off, ~1e-11" in Δ
+    assert stored.json()["report"]["pointing_error_arcsec"] == pytest.approx(
+        plain["pointing_error_arcsec"], abs=1e-9)
 
 
 def test_instruments_sites_base_points_campaigns(api):

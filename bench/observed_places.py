@@ -1,7 +1,8 @@
 """Observed places of 10,000 (star, instant) pairs: StarCal's vectorized path vs a per-pair loop.
 
 The naive way is one ``SkyCoord(...).transform_to(AltAz(...))`` per sighting; it is timed on
-200 pairs and scaled up. Accuracy is checked against pyerfa ``atco13`` on all 10,000.
+200 pairs and scaled up. StarCal's time is the best of 5 (Earth orientation lookup included).
+Accuracy is checked against pyerfa ``atco13`` on all 10,000.
 
     .venv/bin/python bench/observed_places.py
 """
@@ -19,8 +20,10 @@ from starcal.astro import Meteo, Site, earth_orientation, observed_places
 from starcal.astro.catalog import propagate
 from starcal.astro.spherical import ARCSEC_PER_RAD
 from starcal.astro.stars import default_catalog
+from timing import best
 
 N, N_LOOP = 10_000, 200
+REPEAT = 5
 
 
 def main() -> None:
@@ -32,10 +35,11 @@ def main() -> None:
     meteo = Meteo(770.0, 5.0, 0.4, 0.55)
     observed_places(stars.take(np.arange(100)), utc[:100], site, meteo)  # warm caches
 
-    t0 = time.perf_counter()
-    eo = earth_orientation(utc)
-    obs = observed_places(stars, utc, site, meteo, eo)
-    fast_s = time.perf_counter() - t0
+    def vectorized():
+        eo = earth_orientation(utc)
+        return eo, observed_places(stars, utc, site, meteo, eo)
+
+    fast_s, (eo, obs) = best(vectorized, REPEAT)
 
     loc = site.location()
     tt = utc.tt
@@ -59,7 +63,7 @@ def main() -> None:
     worst_mas = max(np.abs(erfa.anpm(obs.azimuth_rad - aob)[up] * np.cos(el[up])).max() * mas,
                     np.abs(obs.elevation_rad - el)[up].max() * mas)
     print(f"observed places, {N} pairs with distinct instants")
-    print(f"  vectorized StarCal : {fast_s:8.3f} s")
+    print(f"  vectorized StarCal : {fast_s:8.3f} s (best of {REPEAT}, Earth orientation included)")
     print(f"  per-pair SkyCoord  : {loop_s:8.1f} s (timed on {N_LOOP}, scaled)")
     print(f"  ratio              : {loop_s / fast_s:8.0f}x")
     print(f"  worst |Δ| vs atco13 above 5°: {worst_mas:.2e} mas over {int(up.sum())} pairs")

@@ -17,6 +17,7 @@ preceding Polaris).
 
 from __future__ import annotations
 
+import copy
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -32,6 +33,17 @@ _J2000 = 2451545.0
 
 
 @dataclass
+class Blunder:
+    """The night with one sighting of another star entered under the planned name."""
+
+    doc: dict
+    index: int  # that sighting's index in the document
+    hip: int  # the star actually read
+    planned_hip: int
+    sep_deg: float  # its distance from the planned star
+
+
+@dataclass
 class Night:
     doc: dict
     latitude_deg: float
@@ -44,6 +56,7 @@ class Night:
     ie_arcsec: float
     true_az_rad: np.ndarray = field(repr=False, default=None)  # per sighting, observed (refracted)
     true_el_rad: np.ndarray = field(repr=False, default=None)
+    blunders: dict[str, Blunder] = field(default_factory=dict)  # by kind: "star", "polaris"
 
     @property
     def truth_delta_arcsec(self) -> float:
@@ -127,6 +140,8 @@ def make_night(
     give_eop: bool = False,
     latitude_deg: float | None = None,
     min_dec_deg: float = -90.0,
+    blunders: tuple[str, ...] = (),
+    blunder_sep_deg: tuple[float, float] = (1.0, 4.0),
 ) -> Night:
     """A random night: site, date, EOP, instrument errors, Polaris → star → Polaris … readings.
 
@@ -137,6 +152,11 @@ def make_night(
     the truth pairs then use the face-left star readings only. ``give_eop`` writes the
     generator's EOP into the document (the time-angle method needs them; arcs do not).
     ``latitude_deg`` and ``min_dec_deg`` (circumpolar stars) make long nights possible.
+
+    ``blunders`` ("star", "polaris"): for each kind, a copy of the night in which one random
+    star (Polaris) sighting reads a catalog neighbour ``blunder_sep_deg`` from the planned star
+    (at least 10° high), with the same instrument errors and noise, entered under the planned
+    name (``Night.blunders``); ``Night.doc`` stays the night done right.
     """
     rng = np.random.default_rng(seed)
     cat = _stars()
@@ -219,6 +239,13 @@ def make_night(
                 "longitude_deg": lon + float(rng.uniform(-site_error_deg, site_error_deg)),
                 "height_m": max(0.0, h + float(rng.uniform(-100, 100))),
                 "approximate": site_error_deg > 0}
+    wrong = {}
+    for kind in blunders:
+        slot, j, sep = _neighbour(cat, idx, mjd, is_star, kind, blunder_sep_deg, seed, (lat, lon, h, eop))
+        m = tuple(np.array([x[slot]]) for x in meteo)
+        a1, e1 = observe(cat, np.array([j]), mjd[[slot]], lat, lon, h, eop, m)
+        wrong[kind] = (slot, j, sep, float(a1[0] + az_read[slot] - azr[slot]),
+                       float(e1[0] + el_read[slot] - elr[slot]))
     utc = iso(mjd)
     sightings = []
     for i in range(n):
@@ -241,7 +268,31 @@ def make_night(
         doc["site"] = site
     if give_eop:
         doc["eop"] = {"dut1_s": eop[0], "xp_arcsec": eop[1], "yp_arcsec": eop[2]}
-    return Night(doc, lat, lon, h, np.array(diffs), np.array(dras), np.array(dts), ia, ie, azr, elr)
+    out = {}
+    for kind, (slot, j, sep, az_w, el_w) in wrong.items():
+        bad = copy.deepcopy(doc)
+        bad["sightings"][slot]["azimuth_deg"] = float(np.degrees(az_w) % 360.0)
+        bad["sightings"][slot]["elevation_deg"] = float(np.degrees(el_w))
+        out[kind] = Blunder(bad, int(slot), int(cat.hip[j]), int(cat.hip[idx[slot]]), sep)
+    return Night(doc, lat, lon, h, np.array(diffs), np.array(dras), np.array(dts), ia, ie, azr, elr, out)
+
+
+def _neighbour(cat, idx, mjd, is_star, kind, sep_deg, seed, where):
+    """(sighting, catalog row read instead, separation°): a random sighting of ``kind`` and a
+    random neighbour of its planned star ``sep_deg`` away, at least 10° high at that instant."""
+    rng = np.random.default_rng([seed, 7919, len(kind)])  # own stream: the clean night is unchanged
+    slots = np.flatnonzero(is_star if kind == "star" else ~is_star)
+    for slot in rng.permutation(slots):
+        p = idx[slot]
+        sep = np.degrees(erfa.seps(cat.ra_rad[p], cat.dec_rad[p], cat.ra_rad, cat.dec_rad))
+        near = np.flatnonzero((sep >= sep_deg[0]) & (sep <= sep_deg[1]) & (cat.parallax_mas > 0))
+        if near.size:
+            _, el = observe(cat, near, np.full(near.size, mjd[slot]), *where)
+            near = near[el > np.radians(10.0)]
+        if near.size:
+            j = int(rng.choice(near))
+            return int(slot), j, float(sep[j])
+    raise ValueError(f"no neighbour {sep_deg[0]}..{sep_deg[1]}° from any {kind} sighting")
 
 
 def h_pressure(height_m: float) -> float:

@@ -45,18 +45,22 @@ import numpy as np
 from astropy.time import Time, TimeDelta
 
 from ..astro.places import Site, apparent_places, gast_rad, observed_places
+from ..astro.refraction import unrefract_rad
 from ..astro.spherical import ARCSEC_PER_RAD, arc_rad
 from ..astro.stars import resolve_targets
 from ..errors import InputError
 from ..exchange import Document
-from .common import Readings, ReductionContext, provenance
+from .arc_blunders import REJECT_SIGMA, screen, subset
+from .common import Readings, ReductionContext, eop_override, provenance
 from .faces import build_units, mean_direction, reduced_azimuth_rad
 from .pairing import PAIRINGS, Pairs, pair_units
 from .site_estimate import estimate_site
 from .skipping import prepare_skipping
-from .tolerance import OMEGA_RAD_S, PAPER_RULE_S, time_tolerance_s
+from .tolerance import OMEGA_RAD_S, PAPER_RULE_S, arc_change_rad, time_tolerance_s
 
 MODES = ("compensated", "classic")
+#: the paper's 1" tolerance (5 min 24 s): the longest unbracketed Polaris–star gap without a warning
+MAX_GAP_S = PAPER_RULE_S["tolerance_1as_s"]
 OPTION_DEFAULTS: dict[str, Any] = {
     "mode": None,
     "pairing": "auto",
@@ -68,6 +72,9 @@ OPTION_DEFAULTS: dict[str, Any] = {
     "skip_bad_sightings": False,
     "pointing_model": None,  # {term: arcsec}: reduce after correcting the readings (pointing_session)
     "fit_pointing_terms": None,  # [term, ...]: fit TPOINT terms to d − K (arc_pointing)
+    "reject_outliers": True,  # wrong-star / blunder rejection of pairs (arc_blunders)
+    "reject_sigma": REJECT_SIGMA,  # k of the arc rule
+    "max_gap_s": MAX_GAP_S,  # compensated mode: warn when Polaris and star are further apart
 }
 
 
@@ -89,8 +96,15 @@ def options_of(doc: Document) -> tuple[dict, list[str]]:
     if opts["pairing"] not in PAIRINGS:
         raise InputError(f"unknown pairing {opts['pairing']!r}: use one of {', '.join(PAIRINGS)}",
                          "options.pairing")
-    for name, minimum in (("bracket_max_s", 0.0), ("face_window_s", 0.0), ("time_uncertainty_s", 0.0)):
+    for name, minimum in (("bracket_max_s", 0.0), ("face_window_s", 0.0), ("time_uncertainty_s", 0.0),
+                          ("max_gap_s", 0.0)):
         opts[name] = _number(opts, name, minimum)
+    if not isinstance(opts["reject_outliers"], bool):
+        raise InputError("must be true or false", "options.reject_outliers")
+    value = opts["reject_sigma"]
+    if isinstance(value, bool) or not isinstance(value, int | float) or not 2.0 <= value <= 100.0:
+        raise InputError("must be a number from 2 to 100 (the k of |v| > k·s)", "options.reject_sigma")
+    opts["reject_sigma"] = float(value)
     if not isinstance(opts["reference_target"], str) or not opts["reference_target"].strip():
         raise InputError("give the reference star's name, e.g. 'Polaris'", "options.reference_target")
     if opts["fit_pointing_terms"] is not None:
@@ -184,9 +198,12 @@ def evaluate(night: _Night, units, pairs: Pairs, mode: str) -> dict:
         d_rad = arc_rad(ra0, dec0, ra1, dec1)
         h = ra1 - ra0
         direction = np.where(np.isnan(dt) | (dt == 0), 0.0, np.sign(dt))
+        turned = arc_change_rad(dec0, dec1, h, OMEGA_RAD_S * np.nan_to_num(dt))
     tol1 = time_tolerance_s(dec0, dec1, h, 1.0, direction)
     tol05 = time_tolerance_s(dec0, dec1, h, 0.5, direction)
     diff = (d_rad - k_rad) * ARCSEC_PER_RAD
+    # the arc change classic mode leaves in d − K (the sky turned by ωΔt between the readings)
+    rotation = np.zeros_like(diff) if mode == "compensated" else -turned * ARCSEC_PER_RAD
     n = diff.size
     delta = float(np.mean(diff))
     sigma = float(np.std(diff, ddof=1)) if n > 1 else None
@@ -198,7 +215,7 @@ def evaluate(night: _Night, units, pairs: Pairs, mode: str) -> dict:
         within05 = np.where(np.isnan(dt), np.nan, np.abs(dt) <= tol05)
     return {"k_rad": k_rad, "d_rad": d_rad, "diff": diff, "delta": delta, "sigma": sigma, "dt": dt,
             "t_p": t_p, "t_s": t_s, "tol1": tol1, "tol05": tol05, "within": within, "within05": within05,
-            "ends": (pa, pe, sa, se)}
+            "ends": (pa, pe, sa, se), "rotation_arcsec": rotation}
 
 
 def _opt_float(x) -> float | None:
@@ -302,9 +319,31 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
         night.ra, night.dec, eo = apparent_places(r.stars, utc, r.eo)
         r.eo = eo
     units = night.units()
-    pairs = pair_units(units, opts["pairing"], opts["bracket_max_s"], _unit_field(night, units))
+    every = pair_units(units, opts["pairing"], opts["bracket_max_s"], _unit_field(night, units))
+    ev_every = evaluate(night, units, every, mode)
+    k = opts["reject_sigma"] if opts["reject_outliers"] else 0.0
+    scr = screen(night, units, every, ev_every, mode, k, _end_factors(night, units, every),
+                 ctx.effective_catalog, site if mode == "compensated" else None, eop_override(doc),
+                 ctx.eop_dir)
+    if not scr.kept.any():
+        raise InputError("every pair was rejected as a blunder: check the targets, or reduce with "
+                         "options.reject_outliers = false to see the raw pairs", "sightings")
+    pairs = subset(every, scr.kept)
     ev = evaluate(night, units, pairs, mode)
     rows = pair_rows(night, units, pairs, ev)
+    rejected_pairs = subset(every, ~scr.kept)
+    ev_rejected = {**evaluate(night, units, rejected_pairs, mode), "delta": ev["delta"]} \
+        if len(rejected_pairs) else None
+    rejected_rows = pair_rows(night, units, rejected_pairs, ev_rejected) if ev_rejected else []
+    if scr.entries:
+        named = sorted({f"{e['index']} ({e['target']})" for e in scr.entries})
+        warnings.append(f"{len(named)} sighting(s) rejected as wrong stars or blunders: "
+                        f"{', '.join(named)}; {len(rejected_rows)} pair(s) left out of Δ and σ (see "
+                        "'rejected' for what each reading fits)")
+    if len(rejected_rows) * 5 > len(every):
+        warnings.append(f"{len(rejected_rows)} of {len(every)} pairs rejected: more than 1/5 of the night")
+    if mode == "compensated":
+        _gap_guard(rows, opts["max_gap_s"], warnings)
     warnings.extend(r.eo.warnings if r.eo is not None else [])
     warnings.extend(r.notes)
     n_over = sum(1 for p in rows if p["within_tolerance"] is False)
@@ -320,7 +359,11 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
         **_summary(ev, len(rows)),
         "n_over_tolerance": n_over,
         "pairs": rows,
-        "faces": _faces(night, mode, ev, len(rows)),
+        "rejected": scr.entries,
+        "rejected_pairs": rejected_rows,
+        "n_rejected_pairs": len(rejected_rows),
+        "outlier_rule": scr.rule,
+        "faces": _faces(night, mode, ev, len(rows), {e["index"] for e in scr.entries}),
         "paper_rule": {**PAPER_RULE_S, "note": "the paper's fixed rule, for reference only: it holds "
                        "for stars near Polaris' hour circle (ΔRA ≈ 0° or 180°); each pair's exact "
                        "tolerance is in its tolerance_1as_s / tolerance_05as_s"},
@@ -344,12 +387,9 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
     return report
 
 
-def _pointing_fit(night: _Night, units, pairs: Pairs, ev: dict, terms: list[str]) -> dict:
-    """Research mode: TPOINT terms from the pairs' d − K (:mod:`.arc_pointing`), with each end's
-    face factor (CA, NPAE, IE reverse on face right) and refraction slope ∂E_free/∂E_read."""
-    from ..astro.refraction import unrefract_rad
-    from .arc_pointing import fit_arc_terms
-
+def _end_factors(night: _Night, units, pairs: Pairs) -> dict:
+    """Per pair end: face factor (CA, NPAE, IE reverse on face right) and refraction slope
+    ∂E_free/∂E_read, as :func:`.arc_pointing.design_matrix` takes them."""
     def ends(values):  # per reading → per unit (face mean) → per pair end (Polaris interpolated)
         u = 0.5 * (values[units.first] + values[units.second])
         b, a = u[pairs.ref_before], u[pairs.ref_after]
@@ -362,8 +402,31 @@ def _pointing_fit(night: _Night, units, pairs: Pairs, ev: dict, terms: list[str]
     face = np.array([-1.0 if f == "R" else 1.0 for f in night.faces])
     p_face, s_face = ends(face)
     p_rate, s_rate = ends(rate)
-    fit = fit_arc_terms(*ev["ends"], ev["diff"], terms, polaris_face=p_face, star_face=s_face,
-                        polaris_elevation_rate=p_rate, star_elevation_rate=s_rate)
+    return {"polaris_face": p_face, "star_face": s_face, "polaris_elevation_rate": p_rate,
+            "star_elevation_rate": s_rate}
+
+
+def _gap_guard(rows: list[dict], max_gap_s: float, warnings: list[str]) -> None:
+    """Compensated mode: an unbracketed pair read more than ``max_gap_s`` apart is flagged
+    (``over_max_gap``) and warned; a bracketed pair interpolates a linear drift away."""
+    for j, p in enumerate(rows):
+        bracketed = p["pairing"] in ("bracketed", "explicit_bracketed")
+        gap = None if bracketed or p["dt_s"] is None else abs(p["dt_s"])
+        p["over_max_gap"] = gap is not None and gap > max_gap_s
+        if p["over_max_gap"]:
+            warnings.append(
+                f"pair {j + 1} ({p['target']}, sighting {p['star_sightings'][0]}): Polaris was read "
+                f"{gap:.0f} s from the star, more than options.max_gap_s = {max_gap_s:g} s; the sky "
+                "model compensates the stars' motion but not the instrument's drift (index, level, "
+                "temperature) over the gap: read Polaris again just before the star, or bracket it")
+
+
+def _pointing_fit(night: _Night, units, pairs: Pairs, ev: dict, terms: list[str]) -> dict:
+    """Research mode: TPOINT terms from the pairs' d − K (:mod:`.arc_pointing`), with each end's
+    face factor (CA, NPAE, IE reverse on face right) and refraction slope ∂E_free/∂E_read."""
+    from .arc_pointing import fit_arc_terms
+
+    fit = fit_arc_terms(*ev["ends"], ev["diff"], terms, **_end_factors(night, units, pairs))
     out = fit.to_dict()
     out["note"] = ("research mode: TPOINT terms fitted to the pairs' d_minus_k_arcsec (ideal = raw + Δ); "
                    "terms the arcs cannot see are listed in 'unobservable' and not fitted; 'terms' can "
@@ -377,7 +440,17 @@ def _unit_field(night: _Night, units):
     return field_of
 
 
-def _faces(night: _Night, mode: str, ev_combined: dict, n: int) -> dict | None:
+def _without(night: _Night, units, pairs: Pairs, bad_doc: set[int]) -> Pairs:
+    """``pairs`` less those that use a rejected sighting (document index in ``bad_doc``)."""
+    doc = night.doc_index
+    def hit(u):
+        return np.isin(doc[units.first[u]], list(bad_doc)) | np.isin(doc[units.second[u]], list(bad_doc))
+    use_after = pairs.weight > 0
+    bad = hit(pairs.star) | hit(pairs.ref_before) & (pairs.weight < 1) | hit(pairs.ref_after) & use_after
+    return subset(pairs, ~bad)
+
+
+def _faces(night: _Night, mode: str, ev_combined: dict, n: int, bad_doc: set[int]) -> dict | None:
     """Single-face and combined results when both faces were read."""
     present = set(night.faces)
     if present != {"L", "R"}:
@@ -388,6 +461,9 @@ def _faces(night: _Night, mode: str, ev_combined: dict, n: int) -> dict | None:
         try:
             pairs = pair_units(units, "preceding" if night.opts["pairing"] == "preceding" else "auto",
                                night.opts["bracket_max_s"], _unit_field(night, units))
+            pairs = _without(night, units, pairs, bad_doc)
+            if not len(pairs):
+                raise InputError("every pair of this face uses a rejected sighting", "sightings")
         except InputError as exc:
             out[face] = {"pointing_error_arcsec": None, "sigma_arcsec": None, "n_pairs": 0,
                          "note": str(exc)}

@@ -142,6 +142,7 @@ def make_night(
     min_dec_deg: float = -90.0,
     blunders: tuple[str, ...] = (),
     blunder_sep_deg: tuple[float, float] = (1.0, 4.0),
+    blunder_hip: dict[str, int] | None = None,
 ) -> Night:
     """A random night: site, date, EOP, instrument errors, Polaris → star → Polaris … readings.
 
@@ -156,7 +157,8 @@ def make_night(
     ``blunders`` ("star", "polaris"): for each kind, a copy of the night in which one random
     star (Polaris) sighting reads a catalog neighbour ``blunder_sep_deg`` from the planned star
     (at least 10° high), with the same instrument errors and noise, entered under the planned
-    name (``Night.blunders``); ``Night.doc`` stays the night done right.
+    name (``Night.blunders``); ``Night.doc`` stays the night done right. ``blunder_hip``
+    ({kind: HIP}) picks the star read instead (e.g. δ UMi for Polaris).
     """
     rng = np.random.default_rng(seed)
     cat = _stars()
@@ -240,12 +242,14 @@ def make_night(
                 "height_m": max(0.0, h + float(rng.uniform(-100, 100))),
                 "approximate": site_error_deg > 0}
     wrong = {}
+    first_face = np.array([f == "L" for f in face])  # with faces: the wrong star on both faces
     for kind in blunders:
-        slot, j, sep = _neighbour(cat, idx, mjd, is_star, kind, blunder_sep_deg, seed, (lat, lon, h, eop))
-        m = tuple(np.array([x[slot]]) for x in meteo)
-        a1, e1 = observe(cat, np.array([j]), mjd[[slot]], lat, lon, h, eop, m)
-        wrong[kind] = (slot, j, sep, float(a1[0] + az_read[slot] - azr[slot]),
-                       float(e1[0] + el_read[slot] - elr[slot]))
+        slot, j, sep = _neighbour(cat, idx, mjd, is_star & first_face, kind, blunder_sep_deg, seed,
+                                  (lat, lon, h, eop), (blunder_hip or {}).get(kind), ~is_star & first_face)
+        slots = np.array([slot, slot + 1] if faces else [slot])
+        m = tuple(x[slots] for x in meteo)
+        a1, e1 = observe(cat, np.full(slots.size, j), mjd[slots], lat, lon, h, eop, m)
+        wrong[kind] = (slots, j, sep, a1 + az_read[slots] - azr[slots], e1 + el_read[slots] - elr[slots])
     utc = iso(mjd)
     sightings = []
     for i in range(n):
@@ -269,23 +273,25 @@ def make_night(
     if give_eop:
         doc["eop"] = {"dut1_s": eop[0], "xp_arcsec": eop[1], "yp_arcsec": eop[2]}
     out = {}
-    for kind, (slot, j, sep, az_w, el_w) in wrong.items():
+    for kind, (slots, j, sep, az_w, el_w) in wrong.items():
         bad = copy.deepcopy(doc)
-        bad["sightings"][slot]["azimuth_deg"] = float(np.degrees(az_w) % 360.0)
-        bad["sightings"][slot]["elevation_deg"] = float(np.degrees(el_w))
-        out[kind] = Blunder(bad, int(slot), int(cat.hip[j]), int(cat.hip[idx[slot]]), sep)
+        for slot, a_w, e_w in zip(slots, az_w, el_w, strict=True):
+            bad["sightings"][slot]["azimuth_deg"] = float(np.degrees(a_w) % 360.0)
+            bad["sightings"][slot]["elevation_deg"] = float(np.degrees(e_w))
+        out[kind] = Blunder(bad, int(slots[0]), int(cat.hip[j]), int(cat.hip[idx[slots[0]]]), sep)
     return Night(doc, lat, lon, h, np.array(diffs), np.array(dras), np.array(dts), ia, ie, azr, elr, out)
 
 
-def _neighbour(cat, idx, mjd, is_star, kind, sep_deg, seed, where):
+def _neighbour(cat, idx, mjd, star_slots, kind, sep_deg, seed, where, hip, polaris_slots):
     """(sighting, catalog row read instead, separation°): a random sighting of ``kind`` and a
     random neighbour of its planned star ``sep_deg`` away, at least 10° high at that instant."""
     rng = np.random.default_rng([seed, 7919, len(kind)])  # own stream: the clean night is unchanged
-    slots = np.flatnonzero(is_star if kind == "star" else ~is_star)
+    slots = np.flatnonzero(star_slots if kind == "star" else polaris_slots)
     for slot in rng.permutation(slots):
         p = idx[slot]
         sep = np.degrees(erfa.seps(cat.ra_rad[p], cat.dec_rad[p], cat.ra_rad, cat.dec_rad))
-        near = np.flatnonzero((sep >= sep_deg[0]) & (sep <= sep_deg[1]) & (cat.parallax_mas > 0))
+        near = np.flatnonzero((sep >= sep_deg[0]) & (sep <= sep_deg[1]) & (cat.parallax_mas > 0)
+                              if hip is None else cat.hip == hip)
         if near.size:
             _, el = observe(cat, near, np.full(near.size, mjd[slot]), *where)
             near = near[el > np.radians(10.0)]

@@ -1,13 +1,16 @@
 """Iterated robust rejection against a linear residual model (the equal-altitude rule, general).
 
-Given values y (n) and a design matrix A (n × u), solve y ≈ A·x on the kept rows, take the
-residuals v = y − A·x of *every* row and their robust scale
-s = max(1.4826·median|v − median v|, ``min_scale``) (:func:`.least_squares.robust_sigma`),
-and reject the kept row with the largest |v| while |v| > k·s; repeat. The scale is taken over
-all rows, rejected ones included, as in :mod:`.equal_altitude`: on clean data it equals the
-standard deviation, a few blunders can neither inflate it (and hide) nor, once rejected,
-shrink it and start a cascade. A rejection is refused when fewer than ``min_kept`` rows (and
-no more than u + 1) would remain.
+Values y (n), a design matrix A (n × u), k. Start: x from a least-absolute-deviations fit
+(iteratively reweighted least squares), which one blunder cannot drag the way it drags least
+squares (a 7,000" pair pulls a fitted index-error slope far enough to hide itself). Then,
+iterated until the kept set no longer changes: residuals v = y − A·x of *every* row, their
+robust scale s = max(1.4826·median|v − median v|, ``min_scale``)
+(:func:`.least_squares.robust_sigma`), kept = the rows with |v| ≤ k·s, x = least squares on
+the kept rows. The scale is over all rows, rejected ones included, as in
+:mod:`.equal_altitude`: on clean data it equals the standard deviation, and a few blunders
+can neither inflate it (and hide) nor, once rejected, shrink it and start a cascade; a row
+falsely set aside by the start comes back when the least-squares model explains it. At least
+max(``min_kept``, u + 2) rows (those with the smallest |v|) are always kept.
 """
 
 from __future__ import annotations
@@ -18,13 +21,15 @@ import numpy as np
 
 from . import least_squares
 
+_MAX_ITERATIONS = 30
+
 
 @dataclass
 class Rejection:
     row: int
-    residual: float  # v of the row when it was rejected
-    scale: float  # s at that moment
-    order: int  # 1, 2, … in the order rejected
+    residual: float  # v of the row at the final solution
+    scale: float  # s at the final solution
+    order: int  # 1, 2, … by decreasing |v|
 
 
 @dataclass
@@ -40,19 +45,37 @@ def reject_iteratively(y, design, k: float, *, min_kept: int = 3, min_scale: flo
     """The rule of the module docstring; ``k`` ≤ 0 rejects nothing (the fit is still returned)."""
     y = np.asarray(y, dtype=float)
     a = np.asarray(design, dtype=float).reshape(y.size, -1)
-    kept = np.isfinite(y)
-    rejections: list[Rejection] = []
-    while True:
-        x = least_squares.solve(a[kept], y[kept]).dx if kept.any() else np.zeros(a.shape[1])
-        model = a @ x
-        v = y - model
-        scale = max(least_squares.robust_sigma(v[np.isfinite(v)]), min_scale)
-        if k <= 0:
+    finite = np.isfinite(y)
+    kept = finite.copy()
+    if not kept.any():
+        return RobustFit(kept, y.copy(), np.zeros_like(y), float(min_scale))
+    x = _l1(a[kept], y[kept]) if k > 0 else least_squares.solve(a[kept], y[kept]).dx
+    floor = max(min_kept, a.shape[1] + 2)
+    for _ in range(_MAX_ITERATIONS if k > 0 else 0):
+        v = np.where(finite, y - a @ x, np.nan)
+        scale = max(least_squares.robust_sigma(v[finite]), min_scale)
+        new = finite & (np.abs(np.nan_to_num(v, nan=np.inf)) <= k * scale)
+        if new.sum() < floor:
+            new = np.zeros_like(finite)
+            new[np.argsort(np.abs(np.nan_to_num(v, nan=np.inf)))[:min(floor, int(finite.sum()))]] = True
+        if np.array_equal(new, kept):
             break
-        cand = np.where(kept, np.abs(v), -1.0)
-        worst = int(np.argmax(cand))
-        if cand[worst] <= k * scale or kept.sum() - 1 < max(min_kept, a.shape[1] + 2):
-            break
-        rejections.append(Rejection(worst, float(v[worst]), float(scale), len(rejections) + 1))
-        kept[worst] = False
+        kept = new
+        x = least_squares.solve(a[kept], y[kept]).dx
+    model = a @ x
+    v = y - model
+    scale = max(least_squares.robust_sigma(v[finite]), min_scale)
+    out = np.flatnonzero(finite & ~kept)
+    out = out[np.argsort(-np.abs(v[out]))]
+    rejections = [Rejection(int(r), float(v[r]), float(scale), i + 1) for i, r in enumerate(out)]
     return RobustFit(kept, v, model, float(scale), rejections)
+
+
+def _l1(a: np.ndarray, y: np.ndarray, iterations: int = 50) -> np.ndarray:
+    """x minimising Σ|y − A·x| (IRLS, weights 1/max(|v|, 1e-9·max|y|))."""
+    x = least_squares.solve(a, y).dx
+    floor = 1e-9 * max(float(np.max(np.abs(y))), 1e-300)
+    for _ in range(iterations):
+        w = 1.0 / np.sqrt(np.maximum(np.abs(y - a @ x), floor))
+        x = least_squares.solve(a * w[:, None], y * w).dx
+    return x

@@ -62,8 +62,9 @@ def test_fifty_random_nights_blunder_rejected_named_and_delta_unchanged():
             assert 1.0 <= blunder.sep_deg <= 4.0
             bad = run(blunder.doc)
             failures += [f"seed {seed} {kind}: {p}" for p in check(clean, bad, blunder)]
-            unprotected = run(blunder.doc, reject_outliers=False)
-            assert abs(unprotected["pointing_error_arcsec"] - clean["pointing_error_arcsec"]) > 1.0
+            if seed < 5:  # what the protection is for (bench/arc_blunders.py: every night)
+                unprotected = run(blunder.doc, reject_outliers=False)
+                assert abs(unprotected["pointing_error_arcsec"] - clean["pointing_error_arcsec"]) > 1.0
     assert failures == []
 
 

@@ -2,15 +2,17 @@
 
 Values y (n), a design matrix A (n × u), k. Start: x from a least-absolute-deviations fit
 (iteratively reweighted least squares), which one blunder cannot drag the way it drags least
-squares (a 7,000" pair pulls a fitted index-error slope far enough to hide itself). Then,
-iterated until the kept set no longer changes: residuals v = y − A·x of *every* row, their
-robust scale s = max(1.4826·median|v − median v|, ``min_scale``)
-(:func:`.least_squares.robust_sigma`), kept = the rows with |v| ≤ k·s, x = least squares on
-the kept rows. The scale is over all rows, rejected ones included, as in
-:mod:`.equal_altitude`: on clean data it equals the standard deviation, and a few blunders
-can neither inflate it (and hide) nor, once rejected, shrink it and start a cascade; a row
-falsely set aside by the start comes back when the least-squares model explains it. At least
-max(``min_kept``, u + 2) rows (those with the smallest |v|) are always kept.
+squares (a 7,000" pair pulls a fitted index-error slope far enough to hide itself); the rows
+beyond k·s of it (s its robust scale, below) are set aside. Then, iterated until the kept set
+no longer changes: x = least squares on the kept rows, residuals v = y − A·x of *every* row,
+s = max(1.4826·median|v − median v| over all rows (:func:`.least_squares.robust_sigma`),
+m0 of the kept rows, ``min_scale``), kept = the rows with |v| ≤ k·s. The median part is over
+all rows, rejected ones included, as in :mod:`.equal_altitude`: a few blunders can neither
+inflate it (and hide) nor, once rejected, shrink it and start a cascade. The m0 part (of the
+kept rows only, so no blunder inflates it) stops the cascade that the median's own scatter
+starts with few rows: over 12 pairs 1.4826·MAD falls below 0.4 σ in about 2 % of clean
+nights. A row set aside by the start comes back when the least-squares model explains it. At
+least max(``min_kept``, u + 2) rows (those with the smallest |v|) are always kept.
 """
 
 from __future__ import annotations
@@ -51,9 +53,11 @@ def reject_iteratively(y, design, k: float, *, min_kept: int = 3, min_scale: flo
         return RobustFit(kept, y.copy(), np.zeros_like(y), float(min_scale))
     x = _l1(a[kept], y[kept]) if k > 0 else least_squares.solve(a[kept], y[kept]).dx
     floor = max(min_kept, a.shape[1] + 2)
+    start = True
     for _ in range(_MAX_ITERATIONS if k > 0 else 0):
         v = np.where(finite, y - a @ x, np.nan)
-        scale = max(least_squares.robust_sigma(v[finite]), min_scale)
+        scale = _scale(v, finite, kept, a.shape[1], min_scale, start)
+        start = False
         new = finite & (np.abs(np.nan_to_num(v, nan=np.inf)) <= k * scale)
         if new.sum() < floor:
             new = np.zeros_like(finite)
@@ -64,11 +68,16 @@ def reject_iteratively(y, design, k: float, *, min_kept: int = 3, min_scale: flo
         x = least_squares.solve(a[kept], y[kept]).dx
     model = a @ x
     v = y - model
-    scale = max(least_squares.robust_sigma(v[finite]), min_scale)
+    scale = _scale(v, finite, kept, a.shape[1], min_scale, k <= 0)
     out = np.flatnonzero(finite & ~kept)
     out = out[np.argsort(-np.abs(v[out]))]
     rejections = [Rejection(int(r), float(v[r]), float(scale), i + 1) for i, r in enumerate(out)]
     return RobustFit(kept, v, model, float(scale), rejections)
+
+
+def _scale(v, finite, kept, n_unknowns: int, min_scale: float, start: bool) -> float:
+    m0 = 0.0 if start else least_squares.unit_weight_rms(v[kept], n_unknowns)
+    return max(least_squares.robust_sigma(v[finite]), m0 if np.isfinite(m0) else 0.0, min_scale)
 
 
 def _l1(a: np.ndarray, y: np.ndarray, iterations: int = 50) -> np.ndarray:

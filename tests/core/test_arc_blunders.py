@@ -98,6 +98,7 @@ def test_rejected_pair_stays_out_of_sigma_faces_and_research_fit():
     assert abs(bad["pointing_fit"]["terms"]["IE"] + night.ie_arcsec) < 3.0  # ideal = raw + Δ
     (row,) = bad["rejected_pairs"]
     assert row["star_sightings"] == [blunder.index] and abs(row["residual_arcsec"]) > 1000.0
+    assert row["rejected"] is True and row["reason"] == bad["rejected"][0]["reason"]
     assert all(blunder.index not in p["star_sightings"] for p in bad["pairs"])
     assert any("rejected as wrong stars" in w for w in bad["warnings"])
 

@@ -335,6 +335,10 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
     ev_rejected = {**evaluate(night, units, rejected_pairs, mode), "delta": ev["delta"]} \
         if len(rejected_pairs) else None
     rejected_rows = pair_rows(night, units, rejected_pairs, ev_rejected) if ev_rejected else []
+    why = {e["index"]: e["reason"] for e in scr.entries}
+    for p in rejected_rows:  # the review charts' flag (frontend/review/charts.js)
+        p["rejected"] = True
+        p["reason"] = next((why[i] for i in p["star_sightings"] + p["polaris_sightings"] if i in why), None)
     if scr.entries:
         named = sorted({f"{e['index']} ({e['target']})" for e in scr.entries})
         warnings.append(f"{len(named)} sighting(s) rejected as wrong stars or blunders: "

@@ -207,8 +207,8 @@ def test_workflow_and_immutability_after_approval(api, night):
     r = api.client.patch(url, json={"status": "returned", "review_comment": "redo star 3"}, headers=sup)
     assert r.status_code == 200 and r.json()["review_comment"] == "redo star 3"
     assert r.json()["reviewed_by_id"] == api.users["supervisor"]
-    assert api.client.patch(url, json={"status": "submitted"}, headers=obs).status_code == 200
     api.client.post(f"{url}/reduce", json={}, headers=obs).raise_for_status()
+    assert api.client.patch(url, json={"status": "submitted"}, headers=obs).status_code == 200
     r = api.client.patch(url, json={"status": "approved"}, headers=sup)
     assert r.status_code == 200 and r.json()["status"] == "approved"
 

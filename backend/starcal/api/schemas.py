@@ -373,6 +373,10 @@ class SessionCreate(_SessionFields):
 class SessionPatch(_SessionFields):
     status: Status | None = Field(default=None, description="draft → submitted → approved / returned")
     review_comment: str | None = Field(default=None, max_length=5000)
+    override_reason: str | None = Field(
+        default=None, min_length=3, max_length=2000, pattern=r"\S",
+        description="Admins only, with status approved: why the four-eyes rule is overridden "
+        "(audited)")
 
 
 class SessionOut(Out):
@@ -403,6 +407,11 @@ class SessionOut(Out):
     reviewed_by_id: int | None
     reviewed_at: datetime | None
     review_comment: str
+    approved_reduction_version: int | None = None
+    approved_report_sha256: str | None = None
+    frozen_context: dict[str, Any] | None = None
+    register_changed: bool = Field(
+        default=False, description="The registered site or base point changed since submission")
     n_sightings: int = 0
     n_reductions: int = 0
 

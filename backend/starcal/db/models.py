@@ -155,7 +155,7 @@ class Star(Base):
 
 
 class EopUpload(Base):
-    """An uploaded IERS file (finals2000A / Bulletin A); the newest one is installed."""
+    """An uploaded IERS file (finals2000A / Bulletin A); the one activated last is in use."""
 
     __tablename__ = "eop_uploads"
 
@@ -168,6 +168,8 @@ class EopUpload(Base):
     mjd_last: Mapped[float] = mapped_column(Double)
     uploaded_by_id: Mapped[int | None] = mapped_column(ForeignKey("users.id"))
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utcnow)
+    #: the upload activated last is the one every reduction uses (db/eop_store.py)
+    activated_at: Mapped[datetime | None] = mapped_column(UTCDateTime)
 
 
 class Campaign(Base):
@@ -227,6 +229,12 @@ class ObservationSession(Base):
     reviewed_by_id: Mapped[int | None] = mapped_column(ForeignKey("users.id"))
     reviewed_at: Mapped[datetime | None] = mapped_column(UTCDateTime)
     review_comment: Mapped[str] = mapped_column(Text, default="")
+    #: what was approved: the reduction version and the SHA-256 of its canonical report JSON
+    approved_reduction_version: Mapped[int | None] = mapped_column(Integer)
+    approved_report_sha256: Mapped[str | None] = mapped_column(String(64))
+    #: the register as it stood at submission (site, base point, catalog, EOP, options);
+    #: the session's document reads it while submitted or approved (db/lifecycle.py)
+    frozen_context: Mapped[dict | None] = mapped_column(JSON)
 
     observer_user: Mapped[User] = relationship(foreign_keys=[observer_id], lazy="joined")
 

@@ -345,22 +345,38 @@ def session_document(db: Session, session: m.ObservationSession,
     """The exchange document (DESIGN §4) of a stored session: what ``reduce`` is given.
 
     Each sighting is its stored raw JSON with the exclusion flag of the row; the session's
-    default meteo fills readings that carry none.
+    default meteo fills readings that carry none. A submitted or approved session's site,
+    base point, EOP override and options come from the context frozen at submission
+    (``frozen_context``), not from the register as it is now.
     """
     doc: dict[str, Any] = {"format": "starcal-observations/1", "method": session.method}
-    if session.site_id is not None:
+    frozen = session.frozen_context
+    if frozen:
+        if frozen.get("site"):
+            site = frozen["site"]
+            doc["site"] = {k: site[k] for k in ("latitude_deg", "longitude_deg", "height_m",
+                                                "approximate") if k in site} \
+                if frozen.get("site_id") is not None else dict(site)
+        if frozen.get("base_point"):
+            doc["known_latitude_deg"] = frozen["base_point"]["latitude_deg"]
+            doc["known_longitude_deg"] = frozen["base_point"]["longitude_deg"]
+        if frozen.get("eop"):
+            doc["eop"] = dict(frozen["eop"])
+        doc["options"] = {**(frozen.get("options") or {}), **(options or {})}
+    elif session.site_id is not None:
         site = db.get(m.Site, session.site_id)
         doc["site"] = {"latitude_deg": site.latitude_deg, "longitude_deg": site.longitude_deg,
                        "height_m": site.height_m, "approximate": site.approximate}
     elif session.site:
         doc["site"] = dict(session.site)
-    if session.base_point_id is not None:
-        bp = db.get(m.BasePoint, session.base_point_id)
-        doc["known_latitude_deg"] = bp.latitude_deg
-        doc["known_longitude_deg"] = bp.longitude_deg
-    if session.eop:
-        doc["eop"] = dict(session.eop)
-    doc["options"] = {**(session.options or {}), **(options or {})}
+    if not frozen:
+        if session.base_point_id is not None:
+            bp = db.get(m.BasePoint, session.base_point_id)
+            doc["known_latitude_deg"] = bp.latitude_deg
+            doc["known_longitude_deg"] = bp.longitude_deg
+        if session.eop:
+            doc["eop"] = dict(session.eop)
+        doc["options"] = {**(session.options or {}), **(options or {})}
     defaults = {k: getattr(session, k) for k in
                 ("temperature_c", "pressure_hpa", "relative_humidity", "wavelength_um")}
     rows = []

@@ -19,6 +19,7 @@ from sqlalchemy import and_, or_, select
 from sqlalchemy.orm import Session
 
 from ... import __version__
+from ...canonical import sha256_of
 from ...db import models as m
 from ...db import repo
 from ..deps import CurrentUser, DbSession, Supervisor
@@ -42,6 +43,10 @@ class DecisionIn(BaseModel):
         if not v.strip():
             raise ValueError("write a comment: why the session is approved or returned")
         return v.strip()
+
+    override_reason: str | None = Field(
+        default=None, min_length=3, max_length=2000, pattern=r"\S",
+        description="Admins only: why the four-eyes rule is overridden (audited)")
 
 
 def audit_trail(db: Session, s: m.ObservationSession) -> list[m.AuditEntry]:
@@ -86,12 +91,23 @@ def display_names(db: Session, s: m.ObservationSession) -> dict:
     return out
 
 
+def approved_record(s: m.ObservationSession, reductions) -> dict | None:
+    """What the approval pinned, and whether the stored report still hashes to it."""
+    if s.status != "approved" or s.approved_reduction_version is None:
+        return None
+    pinned = next((r for r in reductions if r.version == s.approved_reduction_version), None)
+    return {"version": s.approved_reduction_version, "report_sha256": s.approved_report_sha256,
+            "verified": pinned is not None and sha256_of(pinned.report) == s.approved_report_sha256}
+
+
 def session_bundle(db: Session, session_id: int, who) -> dict:
     """Everything the review and report pages show about one session (JSON-ready)."""
     s = sessions_routes.load(db, session_id)
     sightings = repo.list_sightings(db, s.id)
     reductions = repo.session_reductions(db, s.id)
     newest = reductions[-1] if reductions else None
+    if s.status == "approved" and s.approved_reduction_version is not None:  # the approved one
+        newest = next((r for r in reductions if r.version == s.approved_reduction_version), newest)
     return {
         "session": sessions_routes.session_out(db, s).model_dump(mode="json"),
         "names": display_names(db, s),
@@ -100,6 +116,7 @@ def session_bundle(db: Session, session_id: int, who) -> dict:
         "versions": [{"version": r.version, "created_at": r.created_at.isoformat(),
                       "created_by_id": r.created_by_id} for r in reductions],
         "audit": [AuditOut.model_validate(a).model_dump(mode="json") for a in audit_trail(db, s)],
+        "approved": approved_record(s, reductions),
         "can_review": who.at_least("supervisor") and s.status == "submitted",
         "immutable": s.status == "approved",
         "viewer": {"user_id": who.user_id, "username": who.username, "role": who.role},
@@ -116,5 +133,6 @@ def get_review(session_id: PathId, who: CurrentUser, db: DbSession) -> dict:
              summary="Approve or return a submitted session (supervisors, with a comment)")
 def decide(session_id: PathId, body: DecisionIn, who: Supervisor, db: DbSession) -> SessionOut:
     status = "approved" if body.decision == "approve" else "returned"
-    patch = SessionPatch(status=status, review_comment=body.comment)
+    patch = SessionPatch(status=status, review_comment=body.comment,
+                         **({"override_reason": body.override_reason} if body.override_reason else {}))
     return sessions_routes.patch_session(session_id, patch, who, db)

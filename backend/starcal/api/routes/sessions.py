@@ -16,7 +16,8 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from ...db import models as m
-from ...db import repo
+from ...canonical import sha256_of
+from ...db import lifecycle, repo
 from ...db.base import utcnow
 from ...errors import InputError, Problem
 from ...exchange import Document, SightingIn, problems_from_validation
@@ -44,13 +45,18 @@ router = APIRouter(prefix="/api/v1/sessions", tags=["sessions"], responses=ERROR
 #: how many sightings one request may carry
 MAX_BATCH = 10_000
 #: who may move a session from one status to another: "owner" or "supervisor"
+#: (submitted → draft is the observer withdrawing a submission)
 TRANSITIONS = {
     ("draft", "submitted"): "owner",
     ("returned", "submitted"): "owner",
     ("returned", "draft"): "owner",
+    ("submitted", "draft"): "owner",
     ("submitted", "approved"): "supervisor",
     ("submitted", "returned"): "supervisor",
 }
+FROZEN_MESSAGE = ("the session is submitted for review and frozen: withdraw the submission first "
+                  "(PATCH status \"draft\"; a supervisor may return it instead), change it, "
+                  "then submit again")
 
 
 def session_out(db: Session, s: m.ObservationSession) -> SessionOut:
@@ -58,6 +64,7 @@ def session_out(db: Session, s: m.ObservationSession) -> SessionOut:
     out = SessionOut.model_validate(s)
     out.observer = s.observer_user.username if s.observer_user else ""
     out.n_sightings, out.n_reductions = counts
+    out.register_changed = lifecycle.register_changed(db, s)
     return out
 
 
@@ -65,13 +72,20 @@ def load(db: Session, session_id: int) -> m.ObservationSession:
     return get_or_404(db, m.ObservationSession, session_id, "session")
 
 
-def ensure_writer(s: m.ObservationSession, who: Principal) -> None:
+def ensure_owner(s: m.ObservationSession, who: Principal) -> None:
     """403 unless the caller owns the session or supervises; 409 once approved."""
     if s.observer_id != who.user_id and not who.at_least("supervisor"):
         raise forbidden("observers may change their own sessions only")
     if s.status == "approved":
         raise conflict("the session is approved and cannot change; record corrections in a new "
                        "session or a new reduction version of an unapproved one", "status")
+
+
+def ensure_writer(s: m.ObservationSession, who: Principal) -> None:
+    """:func:`ensure_owner`, and 409 while submitted: a submitted session is frozen."""
+    ensure_owner(s, who)
+    if s.status == "submitted":
+        raise conflict(FROZEN_MESSAGE, "status")
 
 
 # --- sessions ---------------------------------------------------------------------------
@@ -134,13 +148,20 @@ def patch_session(session_id: PathId, body: SessionPatch, who: CurrentUser, db: 
     values = body.model_dump(exclude_unset=True)
     new_status = values.pop("status", None)
     comment = values.pop("review_comment", None)
-    ensure_writer(s, who)
+    override = values.pop("override_reason", None)
+    ensure_owner(s, who)
+    if values and s.status == "submitted":
+        raise conflict(FROZEN_MESSAGE, next(iter(values)))
     check_references(db, values)
     for key in ("title", "notes"):
         if key in values and values[key] is None:
             values[key] = ""
     if "options" in values and values["options"] is None:
         values["options"] = {}
+    if override is not None and (new_status != "approved" or not who.at_least("admin")):
+        raise forbidden("override_reason is for an admin approving a session the four-eyes rule "
+                        "would refuse; leave it out")
+    overridden: list[str] = []
     if new_status is not None and new_status != s.status:
         rule = TRANSITIONS.get((s.status, new_status))
         if rule is None:
@@ -148,13 +169,19 @@ def patch_session(session_id: PathId, body: SessionPatch, who: CurrentUser, db: 
         if rule == "supervisor" and not who.at_least("supervisor"):
             raise forbidden("only supervisors approve or return sessions")
         if rule == "owner" and s.observer_id != who.user_id and not who.at_least("supervisor"):
-            raise forbidden("only the observer (or a supervisor) submits a session")
+            raise forbidden("only the observer (or a supervisor) submits or withdraws a session")
         if new_status == "submitted" and not repo.list_sightings(db, s.id):
             raise conflict("the session has no sightings to submit", "status")
         values["status"] = new_status
         now = utcnow()
         if new_status == "submitted":
             values["submitted_at"] = now
+            values["frozen_context"] = lifecycle.capture_context(db, s, values)
+        if new_status in ("draft", "returned"):
+            values["frozen_context"] = None
+        if new_status == "approved":
+            overridden = _check_four_eyes(db, s, who, override)
+            values.update(_pin_approval(db, s))
         if new_status in ("approved", "returned"):
             values["reviewed_by_id"] = who.user_id
             values["reviewed_at"] = now
@@ -166,8 +193,34 @@ def patch_session(session_id: PathId, body: SessionPatch, who: CurrentUser, db: 
         values["updated_at"] = utcnow()
         action = "status:" + values["status"] if "status" in values else "update"
         repo.update(db, who, s, values, action=action)
+        if overridden:
+            repo.audit(db, who, "four-eyes-override", s, before=None,
+                       after={"reason": override, "rules": overridden})
         commit(db)
     return session_out(db, s)
+
+
+def _check_four_eyes(db: Session, s: m.ObservationSession, who: Principal,
+                     override: str | None) -> list[str]:
+    """403 when ``who`` may not approve ``s``; an admin's reason overrides (returns the rules)."""
+    conflicts = lifecycle.four_eyes_conflicts(db, s, who.user_id)
+    if not conflicts:
+        return []
+    if who.at_least("admin") and override is not None:
+        return conflicts
+    advice = ("give override_reason to override (audited)" if who.at_least("admin")
+              else "another supervisor must approve it")
+    raise forbidden(f"four eyes: you may not approve this session: {'; '.join(conflicts)}; {advice}")
+
+
+def _pin_approval(db: Session, s: m.ObservationSession) -> dict:
+    """409 unless a stored reduction of the current sightings exists; the values to pin it."""
+    red, why = lifecycle.approvable_reduction(db, s)
+    if red is None:
+        raise conflict(f"approval needs a stored reduction of the current sightings: {why}. The "
+                       "observer withdraws the submission, reduces (POST .../reduce) and submits "
+                       "again, or a supervisor returns it", "status")
+    return {"approved_reduction_version": red.version, "approved_report_sha256": sha256_of(red.report)}
 
 
 @router.get("/{session_id}/document", response_model=dict[str, Any])
@@ -251,9 +304,6 @@ def _store_sightings(request: Request, response: Response, who: Principal, db: S
     def writable() -> m.ObservationSession:
         s = load(db, session_id)
         ensure_writer(s, who)
-        if s.status == "submitted":
-            raise conflict("the session is submitted for review: a supervisor must return it "
-                           "before sightings are added", "status")
         return s
 
     for attempt in range(4):

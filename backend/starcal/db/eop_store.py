@@ -1,0 +1,82 @@
+"""Earth-orientation uploads kept in the database: the one store every process reads.
+
+``POST /api/v1/eop`` and ``starcal eop load`` both call :func:`store_upload` (checked by
+:mod:`starcal.astro.eop_checks` and by astropy's own reader first). The upload activated last
+is in use (:func:`active_upload`); an admin may activate an earlier one (:func:`activate`).
+A process reads the active upload's text from the database and keeps it as a file in
+``<eop cache>/<upload id>/`` (:func:`materialize`), so every app process on one database
+reduces with the same table whatever was installed in its own data directory.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import json
+import os
+from pathlib import Path
+from typing import Any
+
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
+from . import models as m
+from .base import utcnow
+
+
+def active_upload(db: Session) -> m.EopUpload | None:
+    """The upload in use: the one activated last (None: the bundled table only)."""
+    E = m.EopUpload
+    return db.scalar(select(E).where(E.activated_at.is_not(None))
+                     .order_by(E.activated_at.desc(), E.id.desc()).limit(1))
+
+
+def upload_ref(row: m.EopUpload | None) -> dict | None:
+    """How reports and frozen contexts name an upload: id, file name, SHA-256."""
+    if row is None:
+        return None
+    return {"id": row.id, "filename": row.filename, "sha256": row.sha256}
+
+
+def store_upload(db: Session, actor: Any, filename: str, content: str, description: str,
+                 mjd_first: float, mjd_last: float) -> m.EopUpload:
+    """Store a checked IERS text and make it the one in use (audited)."""
+    now = utcnow()
+    row = m.EopUpload(filename=filename, sha256=hashlib.sha256(content.encode("utf-8")).hexdigest(),
+                      content=content, description=description, mjd_first=mjd_first,
+                      mjd_last=mjd_last, uploaded_by_id=getattr(actor, "user_id", None),
+                      created_at=now, activated_at=now)
+    db.add(row)
+    db.flush()
+    from .repo import audit
+
+    audit(db, actor, "create", row)
+    return row
+
+
+def activate(db: Session, actor: Any, row: m.EopUpload) -> m.EopUpload:
+    """Put an earlier upload back in use (a rollback), audited with the one it replaces."""
+    from .repo import audit, snapshot
+
+    before = upload_ref(active_upload(db))
+    row.activated_at = utcnow()
+    db.flush()
+    audit(db, actor, "activate", row, before={"active": before}, after=snapshot(row))
+    return row
+
+
+def materialize(row: m.EopUpload, cache_dir: Path) -> Path:
+    """A directory holding ``row`` as the user IERS table :mod:`starcal.astro.eop` reads."""
+    from ..astro.eop import USER_FILE_NAME, USER_META_NAME
+
+    target = cache_dir / str(row.id)
+    table = target / USER_FILE_NAME
+    if table.exists():
+        return target
+    target.mkdir(parents=True, exist_ok=True)
+    meta = {"original_name": f"{row.filename} (upload {row.id}, sha256 {row.sha256[:12]})",
+            "loaded_utc": row.created_at.strftime("%Y-%m-%dT%H:%M:%SZ")}
+    (target / USER_META_NAME).write_text(json.dumps(meta))
+    tmp = target / f"{USER_FILE_NAME}.{os.getpid()}.tmp"
+    tmp.write_text(row.content, encoding="utf-8")
+    tmp.replace(table)
+    return target

@@ -15,9 +15,9 @@ from pydantic import TypeAdapter, ValidationError
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from ...db import models as m
 from ...canonical import sha256_of
 from ...db import lifecycle, repo
+from ...db import models as m
 from ...db.base import utcnow
 from ...errors import InputError, Problem
 from ...exchange import Document, SightingIn, problems_from_validation

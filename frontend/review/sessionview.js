@@ -23,7 +23,19 @@ export function headerFacts(bundle) {
     el("dt", {}, t("review.status")), el("dd", {}, el("span", { class: `status-badge ${s.status}`, id: "status" }, s.status)),
     s.reviewed_at ? [el("dt", {}, t("review.approved_by")),
       el("dd", { id: "reviewed" }, `${n.reviewer || ""} ${s.reviewed_at.slice(0, 16).replace("T", " ")} — ${s.review_comment || ""}`)] : null,
+    approvedFacts(bundle),
+    s.register_changed ? [el("dt", {}, t("review.register")),
+      el("dd", { id: "register-changed", class: "status-expiring" }, t("review.register_changed"))] : null,
     n.campaign ? [el("dt", {}, t("review.campaign")), el("dd", {}, `${n.campaign.name} (${n.campaign.phase || ""})`)] : null);
+}
+
+/** The reduction version and report SHA-256 an approval pinned (none before approval). */
+function approvedFacts(bundle) {
+  const a = bundle.approved;
+  if (!a) return null;
+  return [el("dt", {}, t("review.approved_record")),
+    el("dd", { id: "approved-record" }, `v${a.version} · SHA-256 `, el("code", { id: "approved-sha256" }, a.report_sha256),
+      a.verified ? "" : ` (${t("review.digest_mismatch")})`)];
 }
 
 function resultFacts(report) {

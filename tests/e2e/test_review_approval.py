@@ -73,3 +73,8 @@ def test_supervisor_approves_with_comment(new_context, seeded, server_url, api_t
     sign_in(page2, f"/review/session.html?id={sid}", seeded.observer)
     assert page2.locator("#immutable").is_visible()
     assert "status:approved" in page2.locator("#audit-table").inner_text()
+    # what was approved: the reduction version and the SHA-256 of its report, as stored
+    pinned = httpx.get(f"{server_url}/api/v1/sessions/{sid}", headers=h).json()
+    assert pinned["approved_reduction_version"] == 1 and len(pinned["approved_report_sha256"]) == 64
+    assert page2.locator("#approved-sha256").inner_text() == pinned["approved_report_sha256"]
+    assert page2.locator("#approved-record").inner_text().startswith("v1")

@@ -44,7 +44,8 @@ def test_session_report_prints_with_the_numbers(new_context, seeded, api_client,
                    f"{report['personal_equation_s']:.3f} s", f"{report['sigma_personal_equation_s']:.3f} s",
                    f"{report['latitude_deg']:.7f}", f"{report['unit_weight_rms_arcsec']:.2f}",
                    "GB/T 17943-2000", "hipparcos2", "Reduction version", "v1", "0.1.0",
-                   "approved — checked", "Rule checks"):
+                   "approved — checked", "Rule checks", "Approved record",
+                   api_client.get(f"/api/v1/sessions/{sid}").json()["approved_report_sha256"][:16]):
         assert needle in text, f"{needle!r} not in the printed report"
     for check in report["checks"][:5]:
         assert check["rule"] in text

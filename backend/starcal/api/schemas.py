@@ -334,6 +334,8 @@ class EopUploadOut(Out):
     mjd_last: float
     uploaded_by_id: int | None
     created_at: datetime
+    activated_at: datetime | None = None
+    active: bool = Field(default=False, description="The upload every reduction uses now")
 
 
 # --- sessions, sightings, reductions ----------------------------------------------------

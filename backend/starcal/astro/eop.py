@@ -210,8 +210,9 @@ def user_table(eop_dir: Path | None) -> EopTable | None:
     return t
 
 
-def install_user_file(source: Path, eop_dir: Path) -> EopTable:
-    """Validate an IERS file and install it as the user table (``starcal eop load``)."""
+def install_user_file(source: Path, eop_dir: Path, original_name: str | None = None) -> EopTable:
+    """Validate an IERS file and install it as the user table (``original_name``: how the
+    report names it; default the file's name)."""
     read_iers_file(source)  # refuse a bad file before touching the installed one
     eop_dir.mkdir(parents=True, exist_ok=True)
     tmp = eop_dir / (USER_FILE_NAME + ".tmp")
@@ -220,7 +221,7 @@ def install_user_file(source: Path, eop_dir: Path) -> EopTable:
     (eop_dir / USER_META_NAME).write_text(
         json.dumps(
             {
-                "original_name": source.name,
+                "original_name": original_name or source.name,
                 "loaded_utc": datetime.now(UTC).strftime("%Y-%m-%dT%H:%M:%SZ"),
             }
         )

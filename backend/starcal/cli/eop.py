@@ -1,9 +1,11 @@
-"""``starcal eop show|load``: the Earth orientation StarCal uses, and installing a newer table."""
+"""``starcal eop show|load|activate``: the Earth orientation StarCal uses, storing a newer IERS
+table in the configured database (the store the API reads) and putting an earlier one back."""
 
 from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from types import SimpleNamespace
 
 from ._args import number, utc_instant
 
@@ -18,10 +20,15 @@ def register(sub) -> None:
     show.add_argument("--yp", type=number(-2, 2, '"'), help="override polar motion y, arcsec")
     show.add_argument("--json", action="store_true")
     show.set_defaults(func=run_show)
-    load = eop_sub.add_parser("load", help="install an IERS finals2000A / Bulletin A file")
+    load = eop_sub.add_parser("load", help="check an IERS finals2000A / Bulletin A file, store it in "
+                              "the database and put it in use")
     load.add_argument("file", type=Path)
     load.add_argument("--json", action="store_true")
     load.set_defaults(func=run_load)
+    act = eop_sub.add_parser("activate", help="put an earlier upload back in use (rollback)")
+    act.add_argument("upload_id", type=int)
+    act.add_argument("--json", action="store_true")
+    act.set_defaults(func=run_activate)
 
 
 def run_show(args: argparse.Namespace) -> int:
@@ -51,13 +58,72 @@ def run_show(args: argparse.Namespace) -> int:
     return 0
 
 
-def run_load(args: argparse.Namespace) -> int:
-    from ..astro import eop
+def _store():
+    """(settings, database) of the configured database, migrated to head."""
     from ..config import get_settings
+    from ..db.migrate import upgrade
+    from ..db.session import Database
+
+    settings = get_settings()
+    settings.data_dir.mkdir(parents=True, exist_ok=True)
+    upgrade(settings.effective_database_url)
+    return settings, Database(settings.effective_database_url)
+
+
+_CLI = SimpleNamespace(user_id=None, username="cli", api_key_id=None)
+
+
+def _report(row) -> dict:
+    return {"id": row.id, "filename": row.filename, "sha256": row.sha256,
+            "description": row.description, "activated_at": row.activated_at.isoformat()}
+
+
+def run_load(args: argparse.Namespace) -> int:
+    """The same store as ``POST /api/v1/eop``: every app process on the database uses it."""
+    from ..db import eop_store
+    from ..errors import InputError
     from . import emit
 
-    table = eop.install_user_file(args.file, get_settings().eop_dir)
-    lo, hi = table.mjd_range
-    out = {"installed": str(get_settings().eop_dir / eop.USER_FILE_NAME), "description": table.description}
-    emit(out, args.json, f"installed {args.file} -> {out['installed']}\n  {table.description}")
+    if not args.file.is_file():
+        raise InputError(f"no such file: {args.file}", "FILE")
+    try:
+        content = args.file.read_text(encoding="utf-8")
+    except UnicodeDecodeError:
+        raise InputError(f"{args.file} is not a text file (UTF-8)", "FILE") from None
+    settings, database = _store()
+    try:
+        with database.session() as s:
+            row = eop_store.receive(s, _CLI, args.file.name, content, field="FILE")
+            s.flush()
+            out = _report(row)
+        with database.session() as s:
+            eop_store.install(eop_store.active_upload(s), settings.eop_dir)
+    finally:
+        database.dispose()
+    emit(out, args.json, f"stored {args.file} as upload {out['id']} (sha256 {out['sha256']}), now in "
+                         f"use\n  {out['description']}")
+    return 0
+
+
+def run_activate(args: argparse.Namespace) -> int:
+    from ..db import eop_store
+    from ..db import models as m
+    from ..errors import InputError
+    from . import emit
+
+    settings, database = _store()
+    try:
+        with database.session() as s:
+            row = s.get(m.EopUpload, args.upload_id)
+            if row is None:
+                raise InputError(f"no EOP upload {args.upload_id}: `GET /api/v1/eop` lists them",
+                                 "UPLOAD_ID")
+            eop_store.activate(s, _CLI, row)
+            s.flush()
+            out = _report(row)
+        with database.session() as s:
+            eop_store.install(eop_store.active_upload(s), settings.eop_dir)
+    finally:
+        database.dispose()
+    emit(out, args.json, f"upload {out['id']} ({out['filename']}, sha256 {out['sha256']}) is in use")
     return 0

@@ -13,21 +13,56 @@ from __future__ import annotations
 import hashlib
 import json
 import os
+import tempfile
 from pathlib import Path
 from typing import Any
 
 from sqlalchemy import select
-from sqlalchemy.orm import Session
+from sqlalchemy.orm import Session, defer
 
+from ..astro.eop_checks import EopFileSummary, check_finals
+from ..errors import InputError
 from . import models as m
 from .base import utcnow
 
 
 def active_upload(db: Session) -> m.EopUpload | None:
-    """The upload in use: the one activated last (None: the bundled table only)."""
+    """The upload in use: the one activated last (None: the bundled table only).
+
+    The text itself is loaded only when read (:func:`materialize` on a first use)."""
     E = m.EopUpload
-    return db.scalar(select(E).where(E.activated_at.is_not(None))
+    return db.scalar(select(E).options(defer(E.content)).where(E.activated_at.is_not(None))
                      .order_by(E.activated_at.desc(), E.id.desc()).limit(1))
+
+
+def checked(filename: str, content: str, field: str = "content") -> tuple[EopFileSummary, str]:
+    """Refuse a text astropy cannot read or that is implausible (the line named); else its
+    summary and description."""
+    from astropy.time import Time
+
+    from ..astro.eop import read_iers_file
+
+    summary = check_finals(content, field)
+    with tempfile.TemporaryDirectory() as tmp:
+        path = Path(tmp) / "finals2000A.data"
+        path.write_text(content, encoding="utf-8")
+        try:
+            read_iers_file(path)
+        except InputError as exc:
+            raise InputError(exc.problems[0].message.replace(str(path), filename), field) from None
+
+    def iso(mjd: float | None) -> str:
+        return "-" if mjd is None else Time(mjd, format="mjd", scale="utc").strftime("%Y-%m-%d")
+
+    description = (f"IERS file {filename}: {summary.n_rows} rows, {iso(summary.mjd_first)} to "
+                   f"{iso(summary.mjd_last)}, UT1-UTC measured to {iso(summary.last_measured_mjd)}")
+    return summary, description
+
+
+def receive(db: Session, actor: Any, filename: str, content: str, field: str = "content") -> m.EopUpload:
+    """Check an IERS text (:func:`checked`) and store it as the upload in use."""
+    summary, description = checked(filename, content, field)
+    return store_upload(db, actor, filename, content, description, summary.mjd_first, summary.mjd_last)
 
 
 def upload_ref(row: m.EopUpload | None) -> dict | None:
@@ -80,3 +115,13 @@ def materialize(row: m.EopUpload, cache_dir: Path) -> Path:
     tmp.write_text(row.content, encoding="utf-8")
     tmp.replace(table)
     return target
+
+
+def install(row: m.EopUpload, eop_dir: Path) -> None:
+    """Also install ``row`` as the user table of ``eop_dir``, for the offline commands
+    (``starcal reduce``, ``starcal eop show``) that read no database."""
+    from ..astro.eop import USER_FILE_NAME, install_user_file
+
+    source = materialize(row, eop_dir / "uploads") / USER_FILE_NAME
+    install_user_file(source, eop_dir, original_name=f"{row.filename} (upload {row.id}, sha256 "
+                                                     f"{row.sha256[:12]})")

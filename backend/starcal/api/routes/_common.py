@@ -4,14 +4,15 @@ from __future__ import annotations
 
 import logging
 import math
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 from fastapi import Request
 from sqlalchemy.orm import Session
 
+from ...db import eop_store, repo
 from ...db import models as m
-from ...db import repo
 from ...errors import InputError
 from ...reductions import ReductionContext, reduce_document
 from ..errors import ApiError, not_found
@@ -78,13 +79,26 @@ def reduction_context(request: Request, db: Session, catalog_id: int | None) -> 
         from ...astro.stars import default_catalog
 
         catalog = default_catalog(settings.catalog_max_mag)
-    return ReductionContext(catalog=catalog, eop_dir=settings.eop_dir)
+    upload = eop_store.active_upload(db)
+    eop_dir = eop_store.materialize(upload, settings.eop_dir / "uploads") if upload else None
+    return ApiReductionContext(catalog=catalog, eop_dir=eop_dir, eop_upload=eop_store.upload_ref(upload))
+
+
+@dataclass
+class ApiReductionContext(ReductionContext):
+    """The context, and the EOP upload in use (from the database: the same in every process)."""
+
+    eop_upload: dict | None = None
 
 
 def run_reduction(doc: Any, ctx: ReductionContext) -> dict:
-    """``reduce_document`` with every failure answered as 4xx (the input could not be reduced)."""
+    """``reduce_document`` with every failure answered as 4xx (the input could not be reduced).
+
+    The report's provenance names the EOP upload in use (``eop_upload``: id, file name,
+    SHA-256; absent while no upload is in use and only the bundled table serves, so the
+    report equals ``starcal reduce``'s)."""
     try:
-        report = reduce_document(doc, ctx)
+        report = _with_upload(reduce_document(doc, ctx), ctx)
     except InputError:
         raise
     except Exception as exc:  # a reduction that cannot proceed on this input is the input's problem
@@ -92,3 +106,10 @@ def run_reduction(doc: Any, ctx: ReductionContext) -> dict:
         raise ApiError(422, f"the reduction could not be computed from this input "
                             f"({type(exc).__name__}: {exc})", "sightings") from None
     return jsonable(report)
+
+
+def _with_upload(report: dict, ctx: ReductionContext) -> dict:
+    upload = getattr(ctx, "eop_upload", None)
+    if upload is not None and isinstance(report.get("provenance"), dict):
+        report["provenance"]["eop_upload"] = upload
+    return report

@@ -1,52 +1,62 @@
-"""Earth-orientation uploads: a newer IERS finals2000A / Bulletin A file for offline sites.
+"""Earth-orientation uploads: IERS finals2000A / Bulletin A files kept in the database.
 
-The newest upload is installed as the user table in ``settings.eop_dir`` (the same place
-``starcal eop load`` uses), so every later reduction reads it; the file is kept in the
-database too.
+Every upload is checked (astropy can read it; :mod:`starcal.astro.eop_checks` finds it
+plausible, or the answer names the line) and stored with its SHA-256; the upload activated
+last is the one every reduction uses, in every app process on the database
+(:mod:`starcal.db.eop_store`). An admin may activate an earlier upload (a rollback). The
+active upload is also installed in ``settings.eop_dir`` for the offline commands.
 """
 
 from __future__ import annotations
 
-import hashlib
-import tempfile
 from pathlib import Path
 
 from fastapi import APIRouter, Request
 from sqlalchemy import select
+from sqlalchemy.orm import defer
 
-from ...astro import eop as eop_mod
+from ...db import eop_store
 from ...db import models as m
-from ...db import repo
-from ...db.base import utcnow
-from ...errors import InputError
-from ..deps import CurrentUser, DbSession, Supervisor, commit
+from ..deps import Admin, CurrentUser, DbSession, Supervisor, commit
 from ..errors import ERROR_RESPONSES, ApiError
-from ..schemas import EopUploadIn, EopUploadOut
+from ..schemas import EopUploadIn, EopUploadOut, PathId
+from ._common import get_or_404
 
 router = APIRouter(prefix="/api/v1/eop", tags=["eop"], responses=ERROR_RESPONSES)
 
 
+def _out(row: m.EopUpload, active: m.EopUpload | None) -> EopUploadOut:
+    out = EopUploadOut.model_validate(row)
+    out.active = active is not None and active.id == row.id
+    return out
+
+
 @router.get("", response_model=list[EopUploadOut])
-def list_uploads(who: CurrentUser, db: DbSession) -> list[m.EopUpload]:
-    return list(db.scalars(select(m.EopUpload).order_by(m.EopUpload.id.desc())))
+def list_uploads(who: CurrentUser, db: DbSession) -> list[EopUploadOut]:
+    """Every upload, newest first; ``active`` marks the one in use."""
+    active = eop_store.active_upload(db)
+    rows = db.scalars(select(m.EopUpload).options(defer(m.EopUpload.content))
+                      .order_by(m.EopUpload.id.desc()))
+    return [_out(r, active) for r in rows]
 
 
 @router.post("", response_model=EopUploadOut, status_code=201)
-def upload(body: EopUploadIn, request: Request, who: Supervisor, db: DbSession) -> m.EopUpload:
-    """Validate and install an IERS file; a file astropy cannot read is refused (422)."""
-    name = Path(body.filename).name or "finals2000A.data"
-    with tempfile.TemporaryDirectory() as tmp:
-        path = Path(tmp) / name
-        path.write_text(body.content, encoding="utf-8")
-        try:
-            eop_mod.read_iers_file(path)
-        except InputError as exc:
-            raise ApiError(422, exc.problems[0].message.replace(str(path), name), "content") from None
-        table = eop_mod.install_user_file(path, request.app.state.settings.eop_dir)
-    lo, hi = table.mjd_range
-    row = m.EopUpload(filename=name, sha256=hashlib.sha256(body.content.encode()).hexdigest(),
-                      content=body.content, description=table.description, mjd_first=lo,
-                      mjd_last=hi, uploaded_by_id=who.user_id, created_at=utcnow())
-    repo.create(db, who, row)
+def upload(body: EopUploadIn, request: Request, who: Supervisor, db: DbSession) -> EopUploadOut:
+    """Check, store and activate an IERS file; an unreadable or implausible one is refused (422)."""
+    name = Path(body.filename).name
+    if name in ("", ".", ".."):
+        raise ApiError(422, "give the file's own name, e.g. finals2000A.data", "filename")
+    row = eop_store.receive(db, who, name, body.content)
     commit(db)
-    return row
+    eop_store.install(row, request.app.state.settings.eop_dir)
+    return _out(row, row)
+
+
+@router.post("/{upload_id}/activate", response_model=EopUploadOut)
+def activate(upload_id: PathId, request: Request, who: Admin, db: DbSession) -> EopUploadOut:
+    """Put an earlier upload back in use (admins; audited with the upload it replaces)."""
+    row = get_or_404(db, m.EopUpload, upload_id, "EOP upload")
+    eop_store.activate(db, who, row)
+    commit(db)
+    eop_store.install(row, request.app.state.settings.eop_dir)
+    return _out(row, row)

@@ -20,6 +20,7 @@ import erfa
 import numpy as np
 
 from ..errors import InputError, Problem
+from .catalog_checks import astrometry_problems
 
 #: J1991.25 in TT, the Hipparcos catalogue epoch (ESA 1997, vol. 1 §1.2.3)
 HIPPARCOS_EPOCH_JD_TT = 2448349.0625
@@ -168,6 +169,13 @@ def read_os_bsc(text: str, name: str = "os-bsc") -> tuple[Catalog, list[dict]]:
         if not (0.0 <= ra < 2 * math.pi + 1e-9 and -math.pi / 2 <= dec <= math.pi / 2):
             problems.append(Problem(f"line {lineno}", "right ascension or declination out of range"))
             continue
+        implausible = astrometry_problems(
+            _nan0(values["pmra_cosdec_masyr"]), _nan0(values["pmdec_masyr"]),
+            _nan0(values["parallax_mas"]), _nan0(values["rv_kms"]), HIPPARCOS_EPOCH_JD_TT,
+            min_parallax_mas=None)  # Hipparcos-2 as published: negative parallaxes are measured
+        if implausible:
+            problems.extend(Problem(f"line {lineno}", f"HIP {hip}: {msg}") for _, msg in implausible)
+            continue
         cols["hip"].append(hip)
         cols["ra_deg"].append(ra)
         cols["dec_deg"].append(dec)
@@ -270,6 +278,12 @@ def read_csv(text: str, name: str = "csv") -> Catalog:
                 continue
             if not (-90.0 <= values["dec_deg"] <= 90.0):
                 problems.append(Problem(f"row {rowno}.dec_deg", "must be in [-90, 90]"))
+                continue
+            implausible = astrometry_problems(
+                values["pmra_cosdec_masyr"], values["pmdec_masyr"], values["parallax_mas"],
+                values["rv_kms"], values["epoch_jd_tt"])
+            if implausible:
+                problems.extend(Problem(f"row {rowno}.{key}", msg) for key, msg in implausible)
                 continue
             cols["hip"].append(hip)
             for key, v in values.items():

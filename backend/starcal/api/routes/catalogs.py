@@ -11,6 +11,7 @@ from ...astro.catalog import read_csv, read_os_bsc
 from ...db import models as m
 from ...db import repo
 from ...errors import InputError, Problem
+from ...registry_names import registry_name
 from ..deps import CurrentUser, DbSession, Supervisor, commit
 from ..errors import ERROR_RESPONSES, ApiError, conflict
 from ..schemas import CatalogImport, CatalogOut, PathId, StarOut, text_problem
@@ -54,17 +55,20 @@ def search_stars(
 @router.post("", response_model=CatalogOut, status_code=201)
 def import_catalog(body: CatalogImport, who: Supervisor, db: DbSession) -> m.StarCatalog:
     """Import a catalog file: the StarCal CSV or the OS-BSC fixed-width format."""
-    if db.scalar(select(m.StarCatalog).where(m.StarCatalog.name == body.name)) is not None:
-        raise conflict(f"a catalog named {body.name!r} exists", "name")
+    name = registry_name(body.name)
+    for (other,) in db.execute(select(m.StarCatalog.name)):
+        if registry_name(other) == name:
+            raise conflict(f"a catalog named {other!r} exists (names are compared after Unicode "
+                           "NFKC normalisation)", "name")
     try:
         if body.format == "csv":
-            cat = read_csv(body.content, body.name)
+            cat = read_csv(body.content, name)
         else:
-            cat, _names = read_os_bsc(body.content, body.name)
+            cat, _names = read_os_bsc(body.content, name)
     except InputError as exc:
         raise InputError.collect([Problem(f"content: {p.field}" if p.field else "content", p.message)
                                   for p in exc.problems]) from None
-    row = repo.store_catalog(db, who, cat, body.name, body.format,
+    row = repo.store_catalog(db, who, cat, name, body.format,
                              description=body.description or None)
     commit(db)
     return row

@@ -8,6 +8,7 @@ from sqlalchemy import select
 from ...db import models as m
 from ...db import repo
 from ...db.base import utcnow
+from ...registry_names import registry_name
 from ..deps import CurrentUser, DbSession, Supervisor, commit
 from ..errors import ERROR_RESPONSES, ApiError, conflict
 from ..schemas import (
@@ -25,12 +26,18 @@ from ._common import get_or_404
 router = APIRouter(prefix="/api/v1", tags=["sites"], responses=ERROR_RESPONSES)
 
 
-def _unique_name(db, model, name: str | None, what: str, own_id: QueryId = None) -> None:
+def _unique_name(db, model, name: str | None, what: str, own_id: QueryId = None) -> str | None:
+    """The name as stored (:func:`registry_name`); 409 when another row has the same one."""
     if name is None:
-        return
-    other = db.scalar(select(model).where(model.name == name))
-    if other is not None and other.id != own_id:
-        raise conflict(f"a {what} named {name!r} exists", "name")
+        return None
+    name = registry_name(name)
+    if not name:
+        raise ApiError(422, f"give the {what} a name that is not only white space", "name")
+    for other_id, other in db.execute(select(model.id, model.name)):
+        if other_id != own_id and registry_name(other) == name:
+            raise conflict(f"a {what} named {other!r} exists (names are compared after Unicode "
+                           "NFKC normalisation)", "name")
+    return name
 
 
 @router.get("/sites", response_model=list[SiteOut])
@@ -40,8 +47,8 @@ def list_sites(who: CurrentUser, db: DbSession) -> list[m.Site]:
 
 @router.post("/sites", response_model=SiteOut, status_code=201)
 def create_site(body: SiteCreate, who: CurrentUser, db: DbSession) -> m.Site:
-    _unique_name(db, m.Site, body.name, "site")
-    row = repo.create(db, who, m.Site(**body.model_dump(), created_at=utcnow()))
+    name = _unique_name(db, m.Site, body.name, "site")
+    row = repo.create(db, who, m.Site(**{**body.model_dump(), "name": name}, created_at=utcnow()))
     commit(db)
     return row
 
@@ -54,8 +61,10 @@ def get_site(site_id: PathId, who: CurrentUser, db: DbSession) -> m.Site:
 @router.patch("/sites/{site_id}", response_model=SiteOut)
 def patch_site(site_id: PathId, body: SitePatch, who: Supervisor, db: DbSession) -> m.Site:
     row = get_or_404(db, m.Site, site_id, "site")
-    _unique_name(db, m.Site, body.name, "site", row.id)
-    repo.update(db, who, row, body.model_dump(exclude_unset=True, exclude_none=True))
+    values = body.model_dump(exclude_unset=True, exclude_none=True)
+    if "name" in values:
+        values["name"] = _unique_name(db, m.Site, body.name, "site", row.id)
+    repo.update(db, who, row, values)
     commit(db)
     return row
 
@@ -67,10 +76,10 @@ def list_base_points(who: CurrentUser, db: DbSession) -> list[m.BasePoint]:
 
 @router.post("/base-points", response_model=BasePointOut, status_code=201)
 def create_base_point(body: BasePointCreate, who: Supervisor, db: DbSession) -> m.BasePoint:
-    _unique_name(db, m.BasePoint, body.name, "base point")
+    name = _unique_name(db, m.BasePoint, body.name, "base point")
     if body.site_id is not None and db.get(m.Site, body.site_id) is None:
         raise ApiError(422, f"no site with id {body.site_id}", "site_id")
-    row = repo.create(db, who, m.BasePoint(**body.model_dump(), created_at=utcnow()))
+    row = repo.create(db, who, m.BasePoint(**{**body.model_dump(), "name": name}, created_at=utcnow()))
     commit(db)
     return row
 
@@ -84,9 +93,11 @@ def get_base_point(base_point_id: PathId, who: CurrentUser, db: DbSession) -> m.
 def patch_base_point(base_point_id: PathId, body: BasePointPatch, who: Supervisor,
                      db: DbSession) -> m.BasePoint:
     row = get_or_404(db, m.BasePoint, base_point_id, "base point")
-    _unique_name(db, m.BasePoint, body.name, "base point", row.id)
+    values = body.model_dump(exclude_unset=True, exclude_none=True)
+    if "name" in values:
+        values["name"] = _unique_name(db, m.BasePoint, body.name, "base point", row.id)
     if body.site_id is not None and db.get(m.Site, body.site_id) is None:
         raise ApiError(422, f"no site with id {body.site_id}", "site_id")
-    repo.update(db, who, row, body.model_dump(exclude_unset=True, exclude_none=True))
+    repo.update(db, who, row, values)
     commit(db)
     return row

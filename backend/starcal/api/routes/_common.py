@@ -60,8 +60,11 @@ def jsonable(obj: Any) -> Any:
     return obj
 
 
-def reduction_context(request: Request, db: Session, catalog_id: int | None) -> ReductionContext:
-    """Context for a reduction: user EOP directory, and the catalog (default: Hipparcos-2)."""
+def reduction_context(request: Request, db: Session, catalog_id: int | None,
+                      with_eop: bool = True) -> ReductionContext:
+    """Context for a reduction: the EOP upload in use, and the catalog (default: Hipparcos-2).
+
+    ``with_eop`` False: the catalog only (resolving targets at ingest needs no EOP)."""
     settings = request.app.state.settings
     catalog = None
     defaults = request.app.state.__dict__.setdefault("default_catalog_ids", set())
@@ -79,7 +82,7 @@ def reduction_context(request: Request, db: Session, catalog_id: int | None) -> 
         from ...astro.stars import default_catalog
 
         catalog = default_catalog(settings.catalog_max_mag)
-    upload = eop_store.active_upload(db)
+    upload = eop_store.active_upload(db) if with_eop else None
     eop_dir = eop_store.materialize(upload, settings.eop_dir / "uploads") if upload else None
     return ApiReductionContext(catalog=catalog, eop_dir=eop_dir, eop_upload=eop_store.upload_ref(upload))
 

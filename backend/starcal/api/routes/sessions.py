@@ -275,7 +275,7 @@ def _check_targets(request: Request, db: Session, catalog_id: int | None,
                    items: list[tuple[SightingIn, dict]], single: bool) -> None:
     from ...astro.stars import resolve_targets
 
-    ctx = reduction_context(request, db, catalog_id)
+    ctx = reduction_context(request, db, catalog_id, with_eop=False)
     field = "target" if single else "sightings[{i}].target"
     resolve_targets([x.target for x, _ in items], ctx.catalog, field=field)
 

@@ -18,12 +18,14 @@ def problems(row: str) -> list[tuple[str, str]]:
 
 def test_plausible_extremes_are_kept():
     cat = read_csv(HEADER + GOOD + "0,Edge,10,10,7000,7000,799,-999,5,2451545.0\n"
-                   "0,Old,10,10,0,0,-1,0,5,2396758.0\n")  # 1850.0
-    assert len(cat) == 3
+                   "0,Old,10,10,0,0,-1,0,5,2396758.0\n"  # 1850.0
+                   # Barnard's star (Hipparcos-2): the fastest known proper motion, 10.4"/yr
+                   "87937,Barnard,269.4520,4.6934,-801.55,10362.54,548.31,-110.6,9.5,2448349.0625\n")
+    assert len(cat) == 4
 
 
 @pytest.mark.parametrize(("row", "field", "words"), [
-    ("0,Fast,10,10,8000,7000,10,0,5,2451545\n", "row 3.pmra_cosdec_masyr", "10\"/yr"),
+    ("0,Fast,10,10,9000,7000,10,0,5,2451545\n", "row 3.pmra_cosdec_masyr", "11\"/yr"),
     ("0,Near,10,10,0,0,801,0,5,2451545\n", "row 3.parallax_mas", "parallax 801 mas"),
     ("0,Neg,10,10,0,0,-1.5,0,5,2451545\n", "row 3.parallax_mas", "-1 ... 800"),
     ("0,Quick,10,10,0,0,1,1500,5,2451545\n", "row 3.rv_kms", "1,000 km/s"),

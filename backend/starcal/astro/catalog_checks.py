@@ -4,7 +4,8 @@ No star is known to exceed these limits by much, so a value beyond them is a uni
 column mix-up (arcsec for mas, a parallax in arcsec, a velocity in m/s, an epoch as a
 year where a Julian date belongs), which would propagate silently into every place:
 
-- total proper motion ``|pm| <=`` :data:`MAX_PM_MASYR` (10″/yr);
+- total proper motion ``|pm| <=`` :data:`MAX_PM_MASYR` (11″/yr: Barnard's star, the fastest
+  known, moves 10.4″/yr; an arcsec/mas mix-up is a factor 1,000);
 - parallax in [:data:`MIN_PARALLAX_MAS`, :data:`MAX_PARALLAX_MAS`] (−1 … 800 mas);
 - ``|radial velocity| <=`` :data:`MAX_RV_KMS` (1,000 km/s);
 - epoch between :data:`MIN_EPOCH_YEAR` and :data:`MAX_EPOCH_YEAR` (Julian years, TT).
@@ -18,7 +19,7 @@ from __future__ import annotations
 
 import math
 
-MAX_PM_MASYR = 10_000.0
+MAX_PM_MASYR = 11_000.0
 MIN_PARALLAX_MAS = -1.0
 MAX_PARALLAX_MAS = 800.0
 MAX_RV_KMS = 1_000.0
@@ -35,7 +36,7 @@ def astrometry_problems(pmra_cosdec_masyr: float, pmdec_masyr: float, parallax_m
     pm = math.hypot(pmra_cosdec_masyr, pmdec_masyr)
     if pm > MAX_PM_MASYR:
         out.append(("pmra_cosdec_masyr", f"proper motion {pm:.0f} mas/yr is over {MAX_PM_MASYR:.0f} "
-                                         "mas/yr (10\"/yr): proper motions are in mas/yr"))
+                                         "mas/yr (11\"/yr): proper motions are in mas/yr"))
     low = -math.inf if min_parallax_mas is None else min_parallax_mas
     if not low <= parallax_mas <= MAX_PARALLAX_MAS:
         out.append(("parallax_mas", f"parallax {parallax_mas:g} mas is outside "

@@ -120,8 +120,16 @@ def test_classic_mode_rejects_by_the_arc_rule_without_naming():
     bad = run(blunder.doc)
     assert [e["index"] for e in bad["rejected"]] == [blunder.index]
     assert bad["rejected"][0]["identified_as"] is None
-    assert "UTC" in bad["rejected"][0]["reason"] or "re-observe" in bad["rejected"][0]["reason"]
+    assert "classic mode" in bad["rejected"][0]["reason"]
     assert bad["n_pairs"] == run(night.doc)["n_pairs"] - 1
+
+
+def test_classic_mode_blames_a_bracketing_polaris_whose_pairs_all_fall():
+    night = make_night(5, blunders=("polaris",), options={"mode": "classic"})
+    blunder = night.blunders["polaris"]
+    bad = run(blunder.doc)
+    assert [e["index"] for e in bad["rejected"]] == [blunder.index]
+    assert bad["n_rejected_pairs"] == 2 and "wrong Polaris" in bad["rejected"][0]["reason"]
 
 
 def test_options_switch_off_and_validate():

@@ -106,11 +106,12 @@ def screen(night, units, pairs: Pairs, ev: dict, mode: str, k: float, factors: d
     kept = ~spoiled & fit.kept
     bad_units: list[tuple[int, str]] = [(u, "direction") for u in bad_dir]
     blamed = np.zeros(n, dtype=bool)
-    for q in np.flatnonzero(units.is_ref):
-        mine = _uses(pairs, q) & ~spoiled
-        if mine.sum() >= 2 and np.all(fallen[mine]):
-            bad_units.append((int(q), "arc"))
-            blamed |= mine
+    refs = np.flatnonzero(units.is_ref)
+    mine = _uses(pairs, refs) & ~spoiled  # (Polaris units × pairs)
+    guilty = (mine.sum(axis=1) >= 2) & np.all(fallen | ~mine, axis=1)
+    for q in np.flatnonzero(guilty):
+        bad_units.append((int(refs[q]), "arc"))
+        blamed |= mine[q]
     for j in np.flatnonzero(fallen & ~blamed):
         bad_units.append((int(pairs.star[j]), "arc"))
     delta = float(np.mean(ev["diff"][kept])) if kept.any() else float("nan")
@@ -162,7 +163,8 @@ def _reason(target, is_ref, why, u, ori, rows, fit, k, ident, mode, star_indices
         tail = (f"; the reading fits {name} to {ident['residual_arcsec']:+.1f}\" in arc: "
                 f"correct the target to it or re-observe {target}")
     elif mode != "compensated":
-        tail = f"; without UTC no star can be put in its place: re-observe {target} or exclude it"
+        tail = (f"; classic mode has no places to put another star in its place (give UTC, compensated "
+                f"mode, to name it): re-observe {target} or exclude it")
     elif ori is None:
         tail = f"; too few stars to orient the readings and name the star sighted: re-observe {target}"
     else:

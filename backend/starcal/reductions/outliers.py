@@ -81,10 +81,14 @@ def _scale(v, finite, kept, n_unknowns: int, min_scale: float, start: bool) -> f
 
 
 def _l1(a: np.ndarray, y: np.ndarray, iterations: int = 50) -> np.ndarray:
-    """x minimising Σ|y − A·x| (IRLS, weights 1/max(|v|, 1e-9·max|y|))."""
-    x = least_squares.solve(a, y).dx
+    """x minimising Σ|y − A·x| (IRLS, weights 1/max(|v|, 1e-9·max|y|)), until x settles."""
+    x = np.linalg.lstsq(a, y, rcond=None)[0]
     floor = 1e-9 * max(float(np.max(np.abs(y))), 1e-300)
     for _ in range(iterations):
         w = 1.0 / np.sqrt(np.maximum(np.abs(y - a @ x), floor))
-        x = least_squares.solve(a * w[:, None], y * w).dx
+        step = np.linalg.lstsq(a * w[:, None], y * w, rcond=None)[0]
+        done = np.allclose(step, x, rtol=1e-10, atol=1e-12 * max(float(np.max(np.abs(y))), 1.0))
+        x = step
+        if done:
+            break
     return x

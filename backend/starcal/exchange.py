@@ -26,12 +26,21 @@ class _Strict(BaseModel):
 
 
 class SiteIn(_Strict):
-    latitude_deg: float = Field(ge=-90, le=90, description="Geodetic latitude, degrees, north +")
+    latitude_deg: float = Field(
+        ge=-90, le=90, description="Latitude, degrees, north +: astronomical, or geodetic (GNSS) when "
+        "the deflection of the vertical is given")
     longitude_deg: float = Field(ge=-180, le=360, description="Longitude, degrees, east +")
     height_m: float = Field(default=0.0, ge=-500, le=9000, description="Height above WGS84, m")
     approximate: bool = Field(
         default=False, description="True when the site is only approximate (tablet GNSS, map)"
     )
+    deflection_xi_arcsec: float | None = Field(
+        default=None, ge=-300, le=300,
+        description="Deflection of the vertical, north component ξ = Φ − φ, arcsec. Given with η, the "
+        "site's (and known_*) coordinates are geodetic and are converted to astronomical")
+    deflection_eta_arcsec: float | None = Field(
+        default=None, ge=-300, le=300,
+        description="Deflection of the vertical, east component η = (Λ − λ) cos φ, arcsec")
 
 
 class EopIn(_Strict):

@@ -7,6 +7,10 @@ Nothing here uses StarCal's astronomy: star astrometry comes from the catalog ar
 recorded UTC = true instant + τ. The readings also carry a vertical index error and
 Gaussian noise. :func:`plain_gauss_newton` is a plain reference solver on atco13 with
 numerical partials.
+
+Wrong-star blunders (:func:`wrong_star_night`): on a random night (random site, date,
+altitude, stars, τ, EOP, meteo) one planned star's sightings are read on a catalog
+neighbour 1–4° away, entered under the planned name.
 """
 
 from __future__ import annotations
@@ -181,15 +185,21 @@ def make_document(
     altitude_deg: float = 45.0,
     max_mag: float = 5.0,
     spacing_s: float = 10.0,
+    sighted_instead: dict[int, int] | None = None,
 ) -> dict:
-    """An exchange document: one group per start time, readings from atco13 at the true instants."""
+    """An exchange document: one group per start time, readings from atco13 at the true instants.
+
+    ``sighted_instead`` {planned HIP: HIP actually sighted}: those readings are made on the
+    other star and entered under the planned name (a wrong-star blunder).
+    """
     rng = np.random.default_rng(seed)
     rows: list[tuple[int, datetime, str]] = []
     for g, start in enumerate(starts, 1):
         rows += [(h, t, str(g)) for h, t in plan_group(start, truth, n_stars=n_stars, per_star=per_star,
                                                        altitude_deg=altitude_deg, max_mag=max_mag,
                                                        spacing_s=spacing_s)]
-    hip = np.array([r[0] for r in rows])
+    swap = sighted_instead or {}
+    hip = np.array([swap.get(r[0], r[0]) for r in rows])
     true_t = [r[1] for r in rows]
     az, el = observed(hip, true_t, truth.latitude_deg, truth.longitude_deg, truth)
     el_read = el + (truth.index_error_arcsec + truth.noise_arcsec * rng.standard_normal(el.size)) * AS2R
@@ -225,6 +235,83 @@ def make_document(
     if eop_override:
         doc["eop"] = {"dut1_s": truth.dut1_s, "xp_arcsec": truth.xp_arcsec, "yp_arcsec": truth.yp_arcsec}
     return doc
+
+
+def separation_deg(hip_a: int, hip_b: np.ndarray) -> np.ndarray:
+    """Angular distance [deg] between catalog positions (erfa.seps, catalog epoch)."""
+    cat = default_catalog()
+    a, b = _rows([hip_a]), _rows(hip_b)
+    return np.degrees(erfa.seps(cat.ra_rad[a], cat.dec_rad[a], cat.ra_rad[b], cat.dec_rad[b]))
+
+
+def neighbours(hip: int, min_deg: float = 1.0, max_deg: float = 4.0, max_mag: float = 6.0) -> np.ndarray:
+    """HIP numbers of catalog stars (Hp ≤ ``max_mag``) between ``min_deg`` and ``max_deg`` of ``hip``."""
+    cat = default_catalog()
+    cand = cat.hip[(cat.mag <= max_mag) & (cat.hip > 0) & (cat.hip != hip)]
+    sep = separation_deg(hip, cand)
+    return cand[(sep >= min_deg) & (sep <= max_deg)]
+
+
+def random_truth(rng: np.random.Generator) -> Truth:
+    """A random site, personal delay, index error, noise, EOP and meteo."""
+    return Truth(
+        latitude_deg=float(rng.uniform(-55.0, 60.0)),
+        longitude_deg=float(rng.uniform(-180.0, 180.0)),
+        height_m=float(rng.uniform(0.0, 3000.0)),
+        tau_s=float(rng.uniform(0.0, 0.3)),
+        index_error_arcsec=float(rng.uniform(-20.0, 20.0)),
+        noise_arcsec=float(rng.uniform(1.0, 2.0)),
+        dut1_s=float(rng.uniform(-0.5, 0.5)),
+        xp_arcsec=float(rng.uniform(-0.1, 0.3)),
+        yp_arcsec=float(rng.uniform(0.2, 0.5)),
+        temperature_c=float(rng.uniform(-15.0, 25.0)),
+        pressure_hpa=float(rng.uniform(750.0, 1020.0)),
+        relative_humidity=float(rng.uniform(0.1, 0.9)),
+    )
+
+
+@dataclass(frozen=True)
+class WrongStar:
+    """What :func:`wrong_star_night` hid: the planned star, the one sighted, their sightings."""
+
+    planned_hip: int
+    sighted_hip: int
+    separation_deg: float
+    indices: tuple[int, ...]  # sighting indices in the document
+
+
+def wrong_star_night(
+    seed: int, *, n_stars: int = 12, per_star: int = 10, min_deg: float = 1.0, max_deg: float = 4.0,
+) -> tuple[dict, WrongStar, Truth]:
+    """A random night (one group) in which one planned star is sighted on a neighbour."""
+    rng = np.random.default_rng(seed)
+    for _ in range(50):
+        truth = random_truth(rng)
+        start = datetime(2020, 1, 1, tzinfo=UTC) + timedelta(days=float(rng.uniform(0.0, 2500.0)))
+        altitude = float(rng.uniform(30.0, 60.0))
+        try:
+            plan = plan_group(start, truth, n_stars=n_stars, per_star=per_star, altitude_deg=altitude)
+        except RuntimeError:
+            continue
+        planned = sorted({h for h, _ in plan})
+        victim = int(rng.choice(planned))
+        near = np.array([h for h in neighbours(victim, min_deg, max_deg) if int(h) not in planned])
+        if near.size == 0:
+            continue
+        sighted = int(rng.choice(near))
+        doc = make_document(truth, [start], seed=seed, n_stars=n_stars, per_star=per_star,
+                            altitude_deg=altitude, sighted_instead={victim: sighted},
+                            site_offset_deg=(float(rng.uniform(-0.5, 0.5)), float(rng.uniform(-0.5, 0.5))))
+        idx = tuple(i for i, s in enumerate(doc["sightings"]) if s["target"] == f"HIP {victim}")
+        sep = float(separation_deg(victim, np.array([sighted]))[0])
+        return doc, WrongStar(victim, sighted, sep, idx), truth
+    raise RuntimeError(f"seed {seed}: no night with a neighbour found")
+
+
+def without(doc: dict, indices) -> dict:
+    """``doc`` with the sightings at ``indices`` removed (the solution without that star)."""
+    drop = set(indices)
+    return {**doc, "sightings": [s for i, s in enumerate(doc["sightings"]) if i not in drop]}
 
 
 def parse_utc(s: str) -> datetime:

@@ -1,0 +1,68 @@
+"""Gauss–Newton on (φ, λ, c [, s]) for one group's sightings (paper 001 eq. 1 linearised).
+
+    h_read − h_model(φ, λ) = c + s·R      ∂h/∂φ = cos A,  ∂h/∂λ = cos φ sin A   (λ east +)
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ...errors import InputError
+from .. import least_squares
+from .model import model_altaz
+
+_MAX_ITERATIONS = 30
+_CONVERGED_RAD = 1e-11
+#: fewest stars that solve latitude, longitude and the altitude term
+MIN_STARS = 3
+
+
+@dataclass
+class GroupData:
+    """A group's sightings as the solver needs them."""
+
+    directions: np.ndarray  # (N, 3) ITRS, diurnal aberration removed
+    elevation_rad: np.ndarray  # read, unrefracted
+    refraction_rad: np.ndarray
+    star_key: np.ndarray
+    height_m: float
+    refraction_scale: bool
+
+    @property
+    def n_unknowns(self) -> int:
+        return 4 if self.refraction_scale else 3
+
+    def residuals(self, x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(v, A) of every sighting at the solution x = (φ, λ, c [, s])."""
+        az, h = model_altaz(self.directions, x[0], x[1], self.height_m)
+        v = self.elevation_rad - h - x[2]
+        if self.refraction_scale:
+            v = v - x[3] * self.refraction_rad
+        return v, az
+
+
+def gauss_newton(data: GroupData, used: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, object, int]:
+    """(x, fit, iterations) of the sightings ``used``, from ``x0``."""
+    x = np.array(x0, dtype=float)
+    d = data.directions[used]
+    h_read, refr = data.elevation_rad[used], data.refraction_rad[used]
+    for k in range(1, _MAX_ITERATIONS + 1):
+        az, h = model_altaz(d, x[0], x[1], data.height_m)
+        v = h_read - h - x[2]
+        cols = [np.cos(az), np.cos(x[0]) * np.sin(az), np.ones(az.size)]
+        if data.refraction_scale:
+            v = v - x[3] * refr
+            cols.append(refr)
+        fit = least_squares.solve(np.column_stack(cols), v)
+        x = x + fit.dx
+        if abs(fit.dx[0]) < _CONVERGED_RAD and abs(fit.dx[1]) < _CONVERGED_RAD:
+            return x, fit, k
+    raise InputError(
+        "the equal-altitude solution did not converge from the approximate site: give "
+        "site.latitude_deg / longitude_deg within a few degrees and check the targets",
+        "site",
+    )
+
+

@@ -215,14 +215,30 @@ class SiteOut(Out):
     created_at: datetime
 
 
+_XI = Field(default=None, ge=-300, le=300,
+            description="Deflection of the vertical, north component ξ = Φ − φ, arcsec. With η: the "
+            "coordinates are geodetic (GNSS) and reductions convert them to astronomical")
+_ETA = Field(default=None, ge=-300, le=300,
+             description="Deflection of the vertical, east component η = (Λ − λ) cos φ, arcsec")
+
+
+def both_or_neither_deflection(xi: float | None, eta: float | None) -> str | None:
+    """The field to name when only one component of the deflection is given, else None."""
+    if (xi is None) == (eta is None):
+        return None
+    return "deflection_eta_arcsec" if eta is None else "deflection_xi_arcsec"
+
+
 class BasePointCreate(Strict):
     name: str = Name
     site_id: int | None = Field(default=None, ge=1, le=MAX_ID)
-    latitude_deg: float = Field(ge=-90, le=90)
+    latitude_deg: float = Field(ge=-90, le=90, description="Astronomical, or geodetic with ξ, η")
     longitude_deg: float = Field(ge=-180, le=360, description="East +")
     height_m: float = Field(default=0.0, ge=-500, le=9000)
     sigma_latitude_arcsec: float | None = Field(default=None, ge=0, le=3600)
     sigma_longitude_s: float | None = Field(default=None, ge=0, le=3600)
+    deflection_xi_arcsec: float | None = _XI
+    deflection_eta_arcsec: float | None = _ETA
     source: str = Field(default="", max_length=5000)
 
 
@@ -234,6 +250,8 @@ class BasePointPatch(Strict):
     height_m: float | None = Field(default=None, ge=-500, le=9000)
     sigma_latitude_arcsec: float | None = Field(default=None, ge=0, le=3600)
     sigma_longitude_s: float | None = Field(default=None, ge=0, le=3600)
+    deflection_xi_arcsec: float | None = _XI
+    deflection_eta_arcsec: float | None = _ETA
     source: str | None = Field(default=None, max_length=5000)
 
 
@@ -246,8 +264,16 @@ class BasePointOut(Out):
     height_m: float
     sigma_latitude_arcsec: float | None
     sigma_longitude_s: float | None
+    deflection_xi_arcsec: float | None = None
+    deflection_eta_arcsec: float | None = None
+    coordinates: Literal["astronomical", "geodetic"] = "astronomical"
     source: str
     created_at: datetime
+
+    @model_validator(mode="after")
+    def _kind(self) -> BasePointOut:
+        self.coordinates = "geodetic" if self.deflection_xi_arcsec is not None else "astronomical"
+        return self
 
 
 class CampaignCreate(Strict):

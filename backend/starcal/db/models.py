@@ -103,7 +103,11 @@ class Site(Base):
 
 
 class BasePoint(Base):
-    """An astronomical base point: known φ, λ with their σ (seed 001, table 1)."""
+    """A base point: known φ, λ with their σ (seed 001, table 1).
+
+    Astronomical coordinates, or geodetic (GNSS) ones with the deflection of the vertical
+    (ξ, η) that converts them (reductions.deflection): both deflection columns or neither.
+    """
 
     __tablename__ = "base_points"
 
@@ -115,6 +119,8 @@ class BasePoint(Base):
     height_m: Mapped[float] = mapped_column(Double, default=0.0)
     sigma_latitude_arcsec: Mapped[float | None] = mapped_column(Double)
     sigma_longitude_s: Mapped[float | None] = mapped_column(Double)
+    deflection_xi_arcsec: Mapped[float | None] = mapped_column(Double)
+    deflection_eta_arcsec: Mapped[float | None] = mapped_column(Double)
     source: Mapped[str] = mapped_column(Text, default="")
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utcnow)
 

@@ -344,6 +344,8 @@ def session_document(db: Session, session: m.ObservationSession,
                      sightings: Sequence[m.Sighting], options: dict | None = None) -> dict:
     """The exchange document (DESIGN §4) of a stored session: what ``reduce`` is given.
 
+    A base point's coordinates become ``known_*``; a geodetic base point's deflection of the
+    vertical goes into the site block (``site.deflection_*``), where the reduction reads it.
     Each sighting is its stored raw JSON with the exclusion flag of the row; the session's
     default meteo fills readings that carry none.
     """
@@ -358,6 +360,11 @@ def session_document(db: Session, session: m.ObservationSession,
         bp = db.get(m.BasePoint, session.base_point_id)
         doc["known_latitude_deg"] = bp.latitude_deg
         doc["known_longitude_deg"] = bp.longitude_deg
+        if bp.deflection_xi_arcsec is not None and "site" in doc:
+            # geodetic base-point coordinates: the reduction converts them with the site's ξ, η
+            # (a session site stating its own deflection keeps it)
+            doc["site"].setdefault("deflection_xi_arcsec", bp.deflection_xi_arcsec)
+            doc["site"].setdefault("deflection_eta_arcsec", bp.deflection_eta_arcsec)
     if session.eop:
         doc["eop"] = dict(session.eop)
     doc["options"] = {**(session.options or {}), **(options or {})}

@@ -10,6 +10,9 @@ meteo (one :func:`~starcal.astro.places.observed_places` call for all sightings)
 (convention of :mod:`.faces`). The summary gives the means, the sample standard deviations
 (n − 1) and n, over all sightings and per face when both faces were read. A missing or
 approximate site is refused: an error of 0.5° in the site is 1800" in these residuals.
+The station's coordinates must be astronomical (the instrument is levelled to the plumb
+line); geodetic (GNSS) ones are converted with the site's deflection of the vertical
+(:mod:`.deflection`), and the report says which it used.
 """
 
 from __future__ import annotations
@@ -21,6 +24,7 @@ from ..astro.spherical import ARCSEC_PER_RAD, wrap_pi
 from ..errors import InputError
 from ..exchange import Document
 from .common import ReductionContext, provenance
+from .deflection import SiteCoordinates, site_coordinates
 from .faces import reduced_azimuth_rad
 from .skipping import prepare_skipping
 
@@ -38,7 +42,7 @@ def _stats(daz: np.ndarray, de: np.ndarray) -> dict:
     }
 
 
-def _site(doc: Document) -> Site:
+def _site(doc: Document) -> tuple[Site, SiteCoordinates]:
     if doc.site is None:
         raise InputError("the time-angle method needs the station's surveyed coordinates: give "
                          "site.latitude_deg, site.longitude_deg and site.height_m (or use the arc-length "
@@ -48,12 +52,14 @@ def _site(doc: Document) -> Site:
                          "coordinates (an error of 0.5° is 1800\" in the residuals); give them with "
                          "approximate=false, or use the arc-length method", "site.approximate")
     s = doc.site
-    return Site(s.latitude_deg, s.longitude_deg, s.height_m)
+    coords = site_coordinates(s)
+    lat, lon = coords.astronomical(s.latitude_deg, s.longitude_deg)
+    return Site(lat, lon, s.height_m), coords
 
 
 def reduce(doc: Document, ctx: ReductionContext) -> dict:
     """Time-angle report of ``doc`` (JSON-ready); :class:`InputError` names bad input."""
-    site = _site(doc)
+    site, coords = _site(doc)
     warnings = [f"option {k!r} is not a time_angle option and was ignored"
                 for k in doc.options if k not in OPTIONS]
     doc, r, skipped = prepare_skipping(doc, ctx, need_utc=True)
@@ -92,6 +98,9 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
         "faces": by_face,
         "site": {"latitude_deg": site.latitude_deg, "longitude_deg": site.longitude_deg,
                  "height_m": site.height_m, "approximate": False},
+        "coordinates": {**coords.describe("the site's latitude and longitude"),
+                        **({"given": {"latitude_deg": doc.site.latitude_deg,
+                                      "longitude_deg": doc.site.longitude_deg}} if coords.geodetic else {})},
         "warnings": warnings,
         "provenance": provenance(
             ctx, r, site_approximate=False,

@@ -1,4 +1,8 @@
-"""Sites (any signed-in user may register one) and astronomical base points (supervisors)."""
+"""Sites (any signed-in user may register one) and base points (supervisors).
+
+A base point's coordinates are astronomical, or geodetic with both components of the
+deflection of the vertical (ξ, η) that convert them; one component alone is refused.
+"""
 
 from __future__ import annotations
 
@@ -19,10 +23,13 @@ from ..schemas import (
     SiteCreate,
     SiteOut,
     SitePatch,
+    both_or_neither_deflection,
 )
 from ._common import get_or_404
 
 router = APIRouter(prefix="/api/v1", tags=["sites"], responses=ERROR_RESPONSES)
+_ONE_COMPONENT = ("give both components of the deflection of the vertical (deflection_xi_arcsec and "
+                  "deflection_eta_arcsec) for geodetic coordinates, or neither for astronomical ones")
 
 
 def _unique_name(db, model, name: str | None, what: str, own_id: QueryId = None) -> None:
@@ -55,7 +62,15 @@ def get_site(site_id: PathId, who: CurrentUser, db: DbSession) -> m.Site:
 def patch_site(site_id: PathId, body: SitePatch, who: Supervisor, db: DbSession) -> m.Site:
     row = get_or_404(db, m.Site, site_id, "site")
     _unique_name(db, m.Site, body.name, "site", row.id)
-    repo.update(db, who, row, body.model_dump(exclude_unset=True, exclude_none=True))
+    changes = body.model_dump(exclude_unset=True, exclude_none=True)
+    for k in ("deflection_xi_arcsec", "deflection_eta_arcsec"):  # null clears (astronomical again)
+        if k in body.model_fields_set:
+            changes[k] = getattr(body, k)
+    one = both_or_neither_deflection(changes.get("deflection_xi_arcsec", row.deflection_xi_arcsec),
+                                     changes.get("deflection_eta_arcsec", row.deflection_eta_arcsec))
+    if one:
+        raise ApiError(422, _ONE_COMPONENT, one)
+    repo.update(db, who, row, changes)
     commit(db)
     return row
 
@@ -70,6 +85,9 @@ def create_base_point(body: BasePointCreate, who: Supervisor, db: DbSession) -> 
     _unique_name(db, m.BasePoint, body.name, "base point")
     if body.site_id is not None and db.get(m.Site, body.site_id) is None:
         raise ApiError(422, f"no site with id {body.site_id}", "site_id")
+    one = both_or_neither_deflection(body.deflection_xi_arcsec, body.deflection_eta_arcsec)
+    if one:
+        raise ApiError(422, _ONE_COMPONENT, one)
     row = repo.create(db, who, m.BasePoint(**body.model_dump(), created_at=utcnow()))
     commit(db)
     return row

@@ -11,7 +11,7 @@ import numpy as np
 
 from ...errors import InputError
 from .. import least_squares
-from .model import model_altaz
+from .model import model_altaz, model_altaz_many
 
 _MAX_ITERATIONS = 30
 _CONVERGED_RAD = 1e-11
@@ -66,3 +66,34 @@ def gauss_newton(data: GroupData, used: np.ndarray, x0: np.ndarray) -> tuple[np.
     )
 
 
+
+
+def gauss_newton_many(data: GroupData, used: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """K subsets at once: ``used`` (K, N) masks, start ``x0`` (u,) → (x (K, u), converged (K,)).
+
+    The same Gauss–Newton as :func:`gauss_newton`, its K normal-equation systems (columns
+    scaled) solved together; a subset that does not converge is flagged, not raised.
+    """
+    k_sets = used.shape[0]
+    x = np.tile(np.asarray(x0, dtype=float), (k_sets, 1))
+    w = used.astype(float)
+    converged = np.zeros(k_sets, dtype=bool)
+    for _ in range(_MAX_ITERATIONS):
+        az, h = model_altaz_many(data.directions, x[:, 0], x[:, 1], data.height_m)
+        v = data.elevation_rad[None, :] - h - x[:, 2:3]
+        cols = [np.cos(az), np.cos(x[:, 0:1]) * np.sin(az), np.ones_like(az)]
+        if data.refraction_scale:
+            v = v - x[:, 3:4] * data.refraction_rad[None, :]
+            cols.append(np.broadcast_to(data.refraction_rad, az.shape))
+        jac = np.stack(cols, axis=2) * w[:, :, None]  # (K, N, u), unused rows zero
+        scale = np.linalg.norm(jac, axis=1)
+        scale[scale == 0] = 1.0
+        js = jac / scale[:, None, :]
+        normal = np.einsum("kni,knj->kij", js, js)
+        rhs = np.einsum("kni,kn->ki", js, v * w)
+        dx = np.einsum("kij,kj->ki", np.linalg.pinv(normal), rhs) / scale
+        x = x + np.where(converged[:, None], 0.0, dx)
+        converged |= (np.abs(dx[:, 0]) < _CONVERGED_RAD) & (np.abs(dx[:, 1]) < _CONVERGED_RAD)
+        if converged.all():
+            break
+    return x, converged

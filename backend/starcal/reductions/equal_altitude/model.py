@@ -68,6 +68,20 @@ def model_altaz(
     return np.mod(np.arctan2(e, n), 2.0 * np.pi), np.arctan2(u, np.hypot(e, n))
 
 
+def model_altaz_many(
+    directions: np.ndarray, latitude_rad: np.ndarray, longitude_rad: np.ndarray, height_m: float
+) -> tuple[np.ndarray, np.ndarray]:
+    """:func:`model_altaz` from K trial sites at once: (K, N) azimuth and elevation [rad]."""
+    sp, cp = np.sin(latitude_rad)[:, None], np.cos(latitude_rad)[:, None]
+    sl, cl = np.sin(longitude_rad)[:, None], np.cos(longitude_rad)[:, None]
+    x, y, z = directions[:, 0][None, :], directions[:, 1][None, :], directions[:, 2][None, :]
+    beta = np.array([diurnal_aberration_beta(float(p), height_m) for p in latitude_rad])[:, None]
+    e = -sl * x + cl * y + beta
+    n = -sp * cl * x - sp * sl * y + cp * z
+    u = cp * cl * x + cp * sl * y + sp * z
+    return np.mod(np.arctan2(e, n), 2.0 * np.pi), np.arctan2(u, np.hypot(e, n))
+
+
 def polar_motion_shift(latitude_rad, longitude_rad, xp_arcsec, yp_arcsec) -> tuple[float, float]:
     """(Δφ, Δλ) [arcsec] of astronomical coordinates referred to the CIP minus those referred
     to the conventional pole: Δφ = x cos λ − y sin λ, Δλ = (x sin λ + y cos λ) tan φ

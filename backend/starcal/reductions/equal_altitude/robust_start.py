@@ -3,7 +3,8 @@
 A sighting of the wrong star (a neighbour 1–4° from the planned one) is off by up to
 degrees; least squares over all stars then moves φ, λ so far that the 3σ rule finds
 nothing to reject (issue 11: m0 697″, dλ −34 s). Here every star is tested against the
-solution of the others (leave one star out, Gauss–Newton from the approximate site):
+solution of the others (leave one star out; the K subsets' Gauss–Newton runs from the
+approximate site as one batched computation):
 
     r_k = median_i |v_ki| / m0'_k
 
@@ -22,9 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ...errors import InputError
 from .. import least_squares
-from .fit import GroupData, gauss_newton
+from .fit import GroupData, gauss_newton_many
 
 
 @dataclass(frozen=True)
@@ -42,18 +42,21 @@ class StarRejection:
         return self.median_abs_residual_rad / self.scale_rad
 
 
-def _leave_one_out(data: GroupData, used: np.ndarray, star: str, x0: np.ndarray):
-    """(ratio, median |v|, m0', x) of ``star`` against the solution of the other used stars."""
-    mine = used & (data.star_key == star)
-    others = used & ~mine
-    try:
-        x, _fit, _k = gauss_newton(data, others, x0)
-    except InputError:  # the others alone do not converge: no verdict on this star
-        return -1.0, 0.0, 0.0, x0
-    v, _az = data.residuals(x)
-    scale = least_squares.robust_sigma(v[others])
-    med = float(np.median(np.abs(v[mine])))
-    return (med / scale if scale > 0 else np.inf), med, scale, x
+def _leave_one_out(data: GroupData, used: np.ndarray, stars: np.ndarray, x0: np.ndarray):
+    """For each star: (ratio, median |v|, m0', x) against the solution of the other used stars."""
+    mine = used[None, :] & (data.star_key[None, :] == stars[:, None])  # (K, N)
+    others = used[None, :] & ~mine
+    x, converged = gauss_newton_many(data, others, x0)
+    out = []
+    for k in range(stars.size):
+        if not converged[k]:  # the others alone do not converge: no verdict on this star
+            out.append((-1.0, 0.0, 0.0, x0))
+            continue
+        v, _az = data.residuals(x[k])
+        scale = least_squares.robust_sigma(v[others[k]])
+        med = float(np.median(np.abs(v[mine[k]])))
+        out.append(((med / scale if scale > 0 else np.inf), med, scale, x[k]))
+    return out
 
 
 def reject_wrong_stars(
@@ -69,8 +72,9 @@ def reject_wrong_stars(
         stars = np.unique(data.star_key[used])
         if stars.size - 1 < data.n_unknowns + 1:
             break
-        tests = [(_leave_one_out(data, used, s, x0), s) for s in stars]
-        (ratio, med, scale, x), star = max(tests, key=lambda t: t[0][0])
+        tests = _leave_one_out(data, used, stars, x0)
+        best = int(np.argmax([t[0] for t in tests]))
+        (ratio, med, scale, x), star = tests[best], stars[best]
         if not ratio > k_sigma:
             break
         rows = np.flatnonzero(used & (data.star_key == star))

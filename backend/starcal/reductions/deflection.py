@@ -8,8 +8,10 @@ ellipsoid normal); the two differ by the deflection of the vertical (ξ, η):
 
 ξ the north–south component, positive when the astronomical zenith lies north of the
 geodetic one; η the east–west component, positive when it lies east (Heiskanen & Moritz,
-*Physical Geodesy*, 1967; the sign of the NOAA/NGS DEFLEC models). With η = 5″ at
-φ = 40° the longitude moves 6.53″ = 0.435 s. A document without
+*Physical Geodesy*, 1967; the sign of the NOAA/NGS DEFLEC models). These relations
+define ξ and η; turning the zenith rigidly by the same angles differs at second order
+(a few mas for 30″ deflections). With η = 5″ at φ = 40° the longitude moves
+6.53″ = 0.435 s. A document without
 ``site.deflection_xi_arcsec`` / ``deflection_eta_arcsec`` is taken as astronomical, as
 given, and every report says which it used.
 """

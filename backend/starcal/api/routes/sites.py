@@ -62,15 +62,7 @@ def get_site(site_id: PathId, who: CurrentUser, db: DbSession) -> m.Site:
 def patch_site(site_id: PathId, body: SitePatch, who: Supervisor, db: DbSession) -> m.Site:
     row = get_or_404(db, m.Site, site_id, "site")
     _unique_name(db, m.Site, body.name, "site", row.id)
-    changes = body.model_dump(exclude_unset=True, exclude_none=True)
-    for k in ("deflection_xi_arcsec", "deflection_eta_arcsec"):  # null clears (astronomical again)
-        if k in body.model_fields_set:
-            changes[k] = getattr(body, k)
-    one = both_or_neither_deflection(changes.get("deflection_xi_arcsec", row.deflection_xi_arcsec),
-                                     changes.get("deflection_eta_arcsec", row.deflection_eta_arcsec))
-    if one:
-        raise ApiError(422, _ONE_COMPONENT, one)
-    repo.update(db, who, row, changes)
+    repo.update(db, who, row, body.model_dump(exclude_unset=True, exclude_none=True))
     commit(db)
     return row
 
@@ -105,6 +97,14 @@ def patch_base_point(base_point_id: PathId, body: BasePointPatch, who: Superviso
     _unique_name(db, m.BasePoint, body.name, "base point", row.id)
     if body.site_id is not None and db.get(m.Site, body.site_id) is None:
         raise ApiError(422, f"no site with id {body.site_id}", "site_id")
-    repo.update(db, who, row, body.model_dump(exclude_unset=True, exclude_none=True))
+    changes = body.model_dump(exclude_unset=True, exclude_none=True)
+    for k in ("deflection_xi_arcsec", "deflection_eta_arcsec"):  # null clears (astronomical again)
+        if k in body.model_fields_set:
+            changes[k] = getattr(body, k)
+    one = both_or_neither_deflection(changes.get("deflection_xi_arcsec", row.deflection_xi_arcsec),
+                                     changes.get("deflection_eta_arcsec", row.deflection_eta_arcsec))
+    if one:
+        raise ApiError(422, _ONE_COMPONENT, one)
+    repo.update(db, who, row, changes)
     commit(db)
     return row

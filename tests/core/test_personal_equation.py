@@ -6,7 +6,7 @@ import argparse
 import json
 import subprocess
 import sys
-from datetime import UTC, datetime
+from datetime import UTC, date, datetime
 
 import pytest
 from generators import equal_altitude_truth as gen
@@ -15,7 +15,7 @@ from starcal.errors import InputError
 from starcal.exchange import parse_document
 from starcal.reductions.common import ReductionContext
 from starcal.reductions.equal_altitude import reduce
-from starcal.reductions.personal_equation import DAYS_PER_MONTH, combine, correct_longitude_deg
+from starcal.reductions.personal_equation import calendar_months, combine, correct_longitude_deg
 from starcal.standards import load_rule_set
 
 SIDEREAL = 1.00273781191135448
@@ -69,12 +69,12 @@ def test_eq10_and_campaign_rules_at_their_boundaries():
     assert _check(out, "personal_equation_change_max")["passed"]
     out = combine(a, _report(0.1801, "2024-06-01T00:00:00Z"), GRADE2)
     assert not _check(out, "personal_equation_change_max")["passed"] and not out["passed"]
-    # 12 months = 365.2425 days
+    # 12 calendar months between the UTC dates: 2024-01-01 -> 2024-12-31 is 11 + 30/31
     ok = combine(a, _report(0.1, "2024-12-31T05:49:12Z"), GRADE2)
-    months = _check(ok, "calibration_interval_max")["value"]
-    assert months == pytest.approx(365.2425 / DAYS_PER_MONTH, abs=1e-4)
+    assert _check(ok, "calibration_interval_max")["value"] == pytest.approx(11 + 30 / 31, abs=1e-9)
     assert _check(ok, "calibration_interval_max")["passed"]
     late = combine(a, _report(0.1, "2025-01-02T00:00:00Z"), GRADE2)
+    assert _check(late, "calibration_interval_max")["value"] == pytest.approx(12 + 1 / 31, abs=1e-9)
     assert not _check(late, "calibration_interval_max")["passed"]
     other = combine(a, _report(0.1, "2024-02-01T00:00:00Z", observer="B"), GRADE2)
     assert not _check(other, "same_observer")["passed"] and _check(other, "same_instrument")["passed"]
@@ -83,6 +83,24 @@ def test_eq10_and_campaign_rules_at_their_boundaries():
     assert not any(c["rule"] == "same_observer" for c in unknown["checks"])
     assert any("observer" in w for w in unknown["warnings"])
     assert unknown["sigma_personal_equation_s"] == pytest.approx(0.01 / 2**0.5, abs=1e-6)
+
+
+def test_twelve_months_is_a_calendar_interval():
+    """2024-01-10 -> 2025-01-10 spans a leap day (366 days) and is 12 months: it passes."""
+    pre = _report(0.1, "2024-01-10T13:05:00Z")
+    for post, months, passed in (("2025-01-10T20:40:00Z", 12.0, True),   # later that day: still 12
+                                 ("2025-01-11T01:00:00Z", 12 + 1 / 31, False),
+                                 ("2024-02-10T00:00:00Z", 1.0, True)):
+        out = combine(pre, _report(0.1, post), GRADE2)
+        check = _check(out, "calibration_interval_max")
+        assert check["value"] == pytest.approx(months, abs=1e-9) and check["passed"] is passed
+        assert out["interval_months"] == pytest.approx(months, abs=1e-6)
+    assert combine(pre, _report(0.1, "2025-01-10T20:40:00Z"), GRADE2)["interval_days"] > 366
+    # month ends clamp: Jan 31 + 1 month = Feb 29 (leap year), Feb 29 + 12 months = Feb 28
+    assert calendar_months(date(2024, 1, 31), date(2024, 2, 29)) == 1.0
+    assert calendar_months(date(2024, 2, 29), date(2025, 2, 28)) == 12.0
+    assert calendar_months(date(2024, 1, 31), date(2024, 2, 14)) == pytest.approx(14 / 29)
+    assert calendar_months(date(2023, 3, 15), date(2024, 3, 14)) == pytest.approx(11 + 28 / 29)
 
 
 def test_combine_refuses_what_is_not_a_calibration():

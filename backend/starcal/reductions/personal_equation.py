@@ -4,19 +4,37 @@ At a base point of known longitude: dλ = λ_known − λ_measured in seconds of
 from an equal-altitude report (:mod:`.equal_altitude`). Before and after a field campaign the
 same observer calibrates with the same instrument; the campaign uses the mean
 dλ = (dλ₁ + dλ₂)/2 (eq. 3) and field longitudes become λ_obs + dλ (eq. 10). The change
-|dλ₁ − dλ₂| and the time between the calibrations are checked against the rule set.
+|dλ₁ − dλ₂| and the time between the calibrations are checked against the rule set; the
+"12 months" of the standard are calendar months between the UTC dates of the two epochs
+(2024-01-10 → 2025-01-10 is 12 months, a leap day or not).
 """
 
 from __future__ import annotations
 
+import calendar
 import math
-from datetime import datetime
+from datetime import UTC, date, datetime
 
 from ..errors import InputError
 from ..standards import RuleSet
 
-#: length of the "12 months" of the validity rule, in days
-DAYS_PER_MONTH = 365.2425 / 12.0
+
+
+def _add_months(d: date, months: int) -> date:
+    """``d`` moved by whole calendar months, the day clamped to the month's end (Jan 31 + 1 = Feb 28/29)."""
+    y, m = divmod(d.month - 1 + months, 12)
+    year, month = d.year + y, m + 1
+    return date(year, month, min(d.day, calendar.monthrange(year, month)[1]))
+
+
+def calendar_months(start: date, end: date) -> float:
+    """Calendar months from ``start`` to ``end`` (≥ start): whole months, then the fraction of
+    the next month by its days (2024-01-10 → 2025-01-10 = 12, → 2025-01-11 = 12 + 1/31)."""
+    whole = (end.year - start.year) * 12 + (end.month - start.month)
+    while whole > 0 and _add_months(start, whole) > end:
+        whole -= 1
+    lo, hi = _add_months(start, whole), _add_months(start, whole + 1)
+    return whole + (end - lo).days / (hi - lo).days
 
 
 def _epoch(report: dict, field: str) -> datetime:
@@ -78,9 +96,10 @@ def combine(
     if a["sigma_personal_equation_s"] is not None and b["sigma_personal_equation_s"] is not None:
         sigma = math.hypot(a["sigma_personal_equation_s"], b["sigma_personal_equation_s"]) / 2.0
     interval_days = (b["_epoch"] - a["_epoch"]).total_seconds() / 86400.0
+    months = calendar_months(a["_epoch"].astimezone(UTC).date(), b["_epoch"].astimezone(UTC).date())
     values = {
         "abs_change_s": abs(change),
-        "interval_months": interval_days / DAYS_PER_MONTH,
+        "interval_months": months,
     }
     for who in ("observer", "instrument"):
         if a[who] is not None and b[who] is not None:
@@ -104,6 +123,8 @@ def combine(
         "sigma_personal_equation_s": round(sigma, 6) if sigma is not None else None,
         "change_s": round(change, 6),
         "interval_days": round(interval_days, 4),
+        "interval_months": round(months, 6),
+        "interval_rule": "calendar months between the UTC dates of the two epochs",
         "pre": {k: v for k, v in a.items() if not k.startswith("_")},
         "post": {k: v for k, v in b.items() if not k.startswith("_")},
         "formula": "(dλ1 + dλ2) / 2 (eq. 3); corrected longitude = λ_obs + dλ (eq. 10)",

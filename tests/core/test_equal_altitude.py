@@ -88,8 +88,34 @@ def test_model_is_the_papers_equation_1(clean_doc):
     az, h = model_altaz(itrs_directions(op.azimuth_rad, op.elevation_unrefracted_rad, site0),
                         phi, lam, TRUTH.height_m)
     beta = diurnal_aberration_beta(phi, TRUTH.height_m)
-    assert beta * np.sin(h).max() / gen.AS2R > 0.15  # diurnal aberration matters (0.17" ≈ 0.011 s)
+    assert beta * np.sin(h).max() / gen.AS2R > 0.15  # diurnal aberration matters (0.17" in elevation here)
     assert np.max(np.abs(h - (h_eq1 - beta * np.sin(h) * np.sin(az)))) / gen.AS2R < 0.002
+
+
+@pytest.mark.parametrize("latitude_deg", [0.0, 40.0, 55.0])
+def test_leaving_diurnal_aberration_out_biases_longitude_by_omega_a_over_c_sin_h(latitude_deg, monkeypatch):
+    """Eq. 1 without diurnal aberration: Δλ = (ωa/c)·sin h, 0.320" × sin 45° = 0.0151 s at any latitude
+    (the elevation shift β sin h sin A, β = (ωa/c) cos φ, over ∂h/∂λ = cos φ sin A)."""
+    from starcal.reductions.common import prepare
+    from starcal.reductions.equal_altitude import model as ea_model
+    from starcal.reductions.equal_altitude import solve_group
+    from starcal.reductions.equal_altitude.groups import star_keys
+
+    truth = gen.with_truth(NOISE_FREE, latitude_deg=latitude_deg)
+    doc = parse_document(gen.make_document(truth, [START], seed=1, n_stars=12))
+    r = prepare(doc, ReductionContext(), need_utc=True)
+    site0 = Site(doc.site.latitude_deg, doc.site.longitude_deg, doc.site.height_m)
+    op = observed_places(r.stars, r.utc, site0, eo=r.eo)
+    args = (itrs_directions(op.azimuth_rad, op.elevation_unrefracted_rad, site0), r.elevation_rad,
+            r.refraction_rad, star_keys(r), math.radians(site0.latitude_deg),
+            math.radians(site0.longitude_deg), site0.height_m)
+    with_aberration = solve_group(*args, reject_sigma=0)
+    monkeypatch.setattr(ea_model, "diurnal_aberration_beta", lambda *_: 0.0)
+    without = solve_group(*args, reject_sigma=0)
+    bias_s = math.degrees(with_aberration.longitude_rad - without.longitude_rad) * 240.0
+    omega_a_over_c_arcsec = 7.292115e-5 * 6378137.0 / 299792458.0 / gen.AS2R  # 0.3200"
+    want_s = omega_a_over_c_arcsec * np.mean(np.sin(r.elevation_rad)) / 15.0
+    assert bias_s == pytest.approx(want_s, abs=3e-4) and want_s == pytest.approx(0.0151, abs=5e-4)
 
 
 def test_noise_free_recovers_truth_exactly(clean_doc):

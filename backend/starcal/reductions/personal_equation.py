@@ -19,7 +19,6 @@ from ..errors import InputError
 from ..standards import RuleSet
 
 
-
 def _add_months(d: date, months: int) -> date:
     """``d`` moved by whole calendar months, the day clamped to the month's end (Jan 31 + 1 = Feb 28/29)."""
     y, m = divmod(d.month - 1 + months, 12)

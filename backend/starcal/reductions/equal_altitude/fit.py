@@ -68,8 +68,20 @@ def gauss_newton(data: GroupData, used: np.ndarray, x0: np.ndarray) -> tuple[np.
 
 
 
-def gauss_newton_many(data: GroupData, used: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """K subsets at once: ``used`` (K, N) masks, start ``x0`` (u,) → (x (K, u), converged (K,)).
+def _model_many(data: GroupData, x: np.ndarray):
+    """(v, A) (K, N) of every sighting at each of the K solutions x (K, u)."""
+    az, h = model_altaz_many(data.directions, x[:, 0], x[:, 1], data.height_m)
+    v = data.elevation_rad[None, :] - h - x[:, 2:3]
+    if data.refraction_scale:
+        v = v - x[:, 3:4] * data.refraction_rad[None, :]
+    return v, az
+
+
+def gauss_newton_many(
+    data: GroupData, used: np.ndarray, x0: np.ndarray, converged_rad: float = _CONVERGED_RAD
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """K subsets at once: ``used`` (K, N) masks, start ``x0`` (u,) → x (K, u), v (K, N) at x,
+    converged (K,).
 
     The same Gauss–Newton as :func:`gauss_newton`, its K normal-equation systems (columns
     scaled) solved together; a subset that does not converge is flagged, not raised.
@@ -79,21 +91,23 @@ def gauss_newton_many(data: GroupData, used: np.ndarray, x0: np.ndarray) -> tupl
     w = used.astype(float)
     converged = np.zeros(k_sets, dtype=bool)
     for _ in range(_MAX_ITERATIONS):
-        az, h = model_altaz_many(data.directions, x[:, 0], x[:, 1], data.height_m)
-        v = data.elevation_rad[None, :] - h - x[:, 2:3]
+        v, az = _model_many(data, x)
         cols = [np.cos(az), np.cos(x[:, 0:1]) * np.sin(az), np.ones_like(az)]
         if data.refraction_scale:
-            v = v - x[:, 3:4] * data.refraction_rad[None, :]
             cols.append(np.broadcast_to(data.refraction_rad, az.shape))
         jac = np.stack(cols, axis=2) * w[:, :, None]  # (K, N, u), unused rows zero
-        scale = np.linalg.norm(jac, axis=1)
+        scale = np.sqrt(np.einsum("kni,kni->ki", jac, jac))
         scale[scale == 0] = 1.0
         js = jac / scale[:, None, :]
         normal = np.einsum("kni,knj->kij", js, js)
         rhs = np.einsum("kni,kn->ki", js, v * w)
-        dx = np.einsum("kij,kj->ki", np.linalg.pinv(normal), rhs) / scale
+        try:
+            dx = np.linalg.solve(normal, rhs[:, :, None])[:, :, 0] / scale
+        except np.linalg.LinAlgError:  # a singular subset: least squares for all
+            dx = np.einsum("kij,kj->ki", np.linalg.pinv(normal), rhs) / scale
         x = x + np.where(converged[:, None], 0.0, dx)
-        converged |= (np.abs(dx[:, 0]) < _CONVERGED_RAD) & (np.abs(dx[:, 1]) < _CONVERGED_RAD)
+        converged |= (np.abs(dx[:, 0]) < converged_rad) & (np.abs(dx[:, 1]) < converged_rad)
         if converged.all():
             break
-    return x, converged
+    v, _az = _model_many(data, x)
+    return x, v, converged

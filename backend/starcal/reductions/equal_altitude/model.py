@@ -75,7 +75,8 @@ def model_altaz_many(
     sp, cp = np.sin(latitude_rad)[:, None], np.cos(latitude_rad)[:, None]
     sl, cl = np.sin(longitude_rad)[:, None], np.cos(longitude_rad)[:, None]
     x, y, z = directions[:, 0][None, :], directions[:, 1][None, :], directions[:, 2][None, :]
-    beta = np.array([diurnal_aberration_beta(float(p), height_m) for p in latitude_rad])[:, None]
+    n_rad = _WGS84_A_M / np.sqrt(1.0 - _WGS84_E2 * sp**2)
+    beta = EARTH_ROTATION_RAD_S * (n_rad + height_m) * cp / SPEED_OF_LIGHT_M_S  # diurnal_aberration_beta
     e = -sl * x + cl * y + beta
     n = -sp * cl * x - sp * sl * y + cp * z
     u = cp * cl * x + cp * sl * y + sp * z

@@ -3,8 +3,8 @@
 A sighting of the wrong star (a neighbour 1–4° from the planned one) is off by up to
 degrees; least squares over all stars then moves φ, λ so far that the 3σ rule finds
 nothing to reject (issue 11: m0 697″, dλ −34 s). Here every star is tested against the
-solution of the others (leave one star out; the K subsets' Gauss–Newton runs from the
-approximate site as one batched computation):
+solution of the others (leave one star out: the K subsets' Gauss–Newton fits run as one
+batched computation, from the all-star solution):
 
     r_k = median_i |v_ki| / m0'_k
 
@@ -23,8 +23,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from .. import least_squares
-from .fit import GroupData, gauss_newton_many
+from ...errors import InputError
+from .fit import GroupData, gauss_newton, gauss_newton_many
 
 
 @dataclass(frozen=True)
@@ -42,21 +42,30 @@ class StarRejection:
         return self.median_abs_residual_rad / self.scale_rad
 
 
+#: convergence of the leave-one-out screening fits (0.2 mas); the final fit goes to 1e-11 rad
+_SCREEN_CONVERGED_RAD = 1e-9
+
+
+def _masked_median(values: np.ndarray, mask: np.ndarray) -> np.ndarray:
+    """Median of each row of ``values`` (K, N) over its ``mask`` entries (one sort for all rows)."""
+    ordered = np.sort(np.where(mask, values, np.inf), axis=1)
+    n = mask.sum(axis=1)
+    rows = np.arange(values.shape[0])
+    return 0.5 * (ordered[rows, (n - 1) // 2] + ordered[rows, n // 2])
+
+
 def _leave_one_out(data: GroupData, used: np.ndarray, stars: np.ndarray, x0: np.ndarray):
-    """For each star: (ratio, median |v|, m0', x) against the solution of the other used stars."""
+    """For each star: ratio, median |v|, m0' (K,) and x (K, u) against the solution of the other
+    used stars; a subset that does not converge gives ratio −1 (no verdict)."""
     mine = used[None, :] & (data.star_key[None, :] == stars[:, None])  # (K, N)
     others = used[None, :] & ~mine
-    x, converged = gauss_newton_many(data, others, x0)
-    out = []
-    for k in range(stars.size):
-        if not converged[k]:  # the others alone do not converge: no verdict on this star
-            out.append((-1.0, 0.0, 0.0, x0))
-            continue
-        v, _az = data.residuals(x[k])
-        scale = least_squares.robust_sigma(v[others[k]])
-        med = float(np.median(np.abs(v[mine[k]])))
-        out.append(((med / scale if scale > 0 else np.inf), med, scale, x[k]))
-    return out
+    x, v, converged = gauss_newton_many(data, others, x0, _SCREEN_CONVERGED_RAD)
+    centre = _masked_median(v, others)
+    scale = 1.4826 * _masked_median(np.abs(v - centre[:, None]), others)
+    med = _masked_median(np.abs(v), mine)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        ratio = np.where(scale > 0, med / scale, np.inf)
+    return np.where(converged, ratio, -1.0), med, scale, x
 
 
 def reject_wrong_stars(
@@ -67,18 +76,22 @@ def reject_wrong_stars(
     n_stars = np.unique(data.star_key).size
     max_rejections = max(1, n_stars // 4)
     rejections: list[StarRejection] = []
-    x_start = x0
+    try:  # the screening fits start from the all-star solution (near it when nothing is wrong)
+        x_start, _fit, _k = gauss_newton(data, used, x0)
+    except InputError:
+        x_start = x0
     while len(rejections) < max_rejections:
         stars = np.unique(data.star_key[used])
         if stars.size - 1 < data.n_unknowns + 1:
             break
-        tests = _leave_one_out(data, used, stars, x0)
-        best = int(np.argmax([t[0] for t in tests]))
-        (ratio, med, scale, x), star = tests[best], stars[best]
-        if not ratio > k_sigma:
+        ratio, med, scale, x = _leave_one_out(data, used, stars, x_start)
+        best = int(np.argmax(ratio))
+        if not ratio[best] > k_sigma:
             break
+        star = stars[best]
         rows = np.flatnonzero(used & (data.star_key == star))
-        rejections.append(StarRejection(str(star), rows, med, scale, len(rejections) + 1))
+        rejections.append(StarRejection(str(star), rows, float(med[best]), float(scale[best]),
+                                        len(rejections) + 1))
         used = used & (data.star_key != star)
-        x_start = x
+        x_start = x[best]
     return used, rejections, x_start

@@ -5,7 +5,7 @@ deflection of the vertical that converts them (Φ = φ + ξ, Λ = λ + η sec φ
 have neither and stay astronomical.
 
 Revision ID: 0004_deflection
-Revises: 0003
+Revises: 0005_record_lifecycle (the head when this branch was merged; the id was assigned first)
 Create Date: 2026-12-16 00:00:00.000000
 """
 
@@ -15,7 +15,7 @@ import sqlalchemy as sa
 from alembic import op
 
 revision = "0004_deflection"
-down_revision = "0003"
+down_revision = "0005_record_lifecycle"
 branch_labels = None
 depends_on = None
 

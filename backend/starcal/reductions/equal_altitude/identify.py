@@ -16,13 +16,13 @@ explains the readings and ``identified_as`` is null.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import erfa
 import numpy as np
 
 from ...astro.catalog import Catalog
-from ...astro.eop import EopOverride
+from ...astro.eop import EarthOrientation
 from ...astro.places import Site, observed_places
 from ...astro.spherical import ARCSEC_PER_RAD
 from .model import itrs_directions, model_altaz
@@ -52,6 +52,17 @@ def _candidates(catalog: Catalog, s: Suspect) -> np.ndarray:
     return np.flatnonzero(near)
 
 
+def _at(eo: EarthOrientation, rows: np.ndarray) -> EarthOrientation:
+    """``eo`` at the readings ``rows`` (repeats allowed)."""
+    n = np.asarray(eo.dut1_s).size
+
+    def pick(a):
+        return np.broadcast_to(np.asarray(a), (n,))[rows]
+
+    return replace(eo, dut1_s=pick(eo.dut1_s), xp_arcsec=pick(eo.xp_arcsec), yp_arcsec=pick(eo.yp_arcsec),
+                   predicted=pick(eo.predicted), out_of_range=pick(eo.out_of_range))
+
+
 def identify(
     suspects: list[Suspect],
     catalog: Catalog,
@@ -60,10 +71,10 @@ def identify(
     refraction_rad: np.ndarray,
     site0: Site,
     k_sigma: float,
-    override: EopOverride | None = None,
-    eop_dir=None,
+    eo: EarthOrientation,
 ) -> list[dict | None]:
-    """``identified_as`` {hip, name, residual_arcsec} (or None) of each suspect."""
+    """``identified_as`` {hip, name, residual_arcsec} (or None) of each suspect; ``eo`` is the
+    Earth orientation of the readings' instants (the same values are used at those instants)."""
     cand = [_candidates(catalog, s) for s in suspects]
     star_idx, time_idx, owner, cand_no = [], [], [], []
     for k, (s, c) in enumerate(zip(suspects, cand, strict=True)):
@@ -75,8 +86,7 @@ def identify(
     owner, cand_no = np.concatenate(owner), np.concatenate(cand_no)
     if star_idx.size == 0:
         return [None] * len(suspects)
-    places = observed_places(catalog.take(star_idx), utc[time_idx], site0, override=override,
-                             eop_dir=eop_dir)
+    places = observed_places(catalog.take(star_idx), utc[time_idx], site0, eo=_at(eo, time_idx))
     directions = itrs_directions(places.azimuth_rad, places.elevation_unrefracted_rad, site0)
     out: list[dict | None] = []
     for k, (s, c) in enumerate(zip(suspects, cand, strict=True)):

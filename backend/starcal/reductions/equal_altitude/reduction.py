@@ -10,7 +10,7 @@ import numpy as np
 from ...astro.places import Site, observed_places
 from ...errors import InputError
 from ...exchange import Document
-from ..common import ReductionContext, eop_override, provenance
+from ..common import ReductionContext, provenance
 from ..deflection import site_coordinates
 from ..skipping import prepare_skipping
 from .fit import MIN_STARS
@@ -34,7 +34,7 @@ def _outlier_rule(opts) -> str:
             f"keeping at least {MIN_STARS} stars; more than 1/5 rejected flags the group")
 
 
-def _identify_rejected_stars(solutions, labels, readings, keys, site0, opts, doc, ctx):
+def _identify_rejected_stars(solutions, labels, readings, site0, opts, ctx):
     """{group: {star key: identified_as}} for every star the robust start rejected."""
     suspects, where = [], []
     for g, sol in solutions.items():
@@ -51,8 +51,7 @@ def _identify_rejected_stars(solutions, labels, readings, keys, site0, opts, doc
     if not suspects:
         return out
     found = identify(suspects, ctx.effective_catalog, readings.utc, readings.elevation_rad,
-                     readings.refraction_rad, site0, opts.reject_sigma, override=eop_override(doc),
-                     eop_dir=ctx.eop_dir)
+                     readings.refraction_rad, site0, opts.reject_sigma, readings.eo)
     for (g, star), ident in zip(where, found, strict=True):
         out[g][star] = ident
     return out
@@ -102,7 +101,7 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
             refraction_scale=opts.refraction_scale, reject_sigma=opts.reject_sigma,
             reject_stars=opts.reject_stars,
         )
-    identified = _identify_rejected_stars(solutions, labels, readings, keys, site0, opts, doc, ctx)
+    identified = _identify_rejected_stars(solutions, labels, readings, site0, opts, ctx)
 
     groups, checks = [], []
     for g, sol in solutions.items():

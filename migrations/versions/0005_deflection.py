@@ -4,8 +4,8 @@ A base point's latitude and longitude are astronomical, or geodetic (GNSS) with 
 deflection of the vertical that converts them (Φ = φ + ξ, Λ = λ + η sec φ); existing rows
 have neither and stay astronomical.
 
-Revision ID: 0004_deflection
-Revises: 0005_record_lifecycle (the head when this branch was merged; the id was assigned first)
+Revision ID: 0005_deflection
+Revises: 0004_record_lifecycle
 Create Date: 2026-12-16 00:00:00.000000
 """
 
@@ -14,8 +14,8 @@ from __future__ import annotations
 import sqlalchemy as sa
 from alembic import op
 
-revision = "0004_deflection"
-down_revision = "0005_record_lifecycle"
+revision = "0005_deflection"
+down_revision = "0004_record_lifecycle"
 branch_labels = None
 depends_on = None
 

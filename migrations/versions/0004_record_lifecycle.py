@@ -4,7 +4,7 @@ Adds ``sessions.approved_reduction_version``, ``sessions.approved_report_sha256`
 ``sessions.frozen_context``, and ``eop_uploads.activated_at`` (existing uploads count as
 activated when they were uploaded, so the newest stays in use).
 
-Revision ID: 0005_record_lifecycle
+Revision ID: 0004_record_lifecycle
 Revises: 0003
 Create Date: 2026-12-16 00:00:00.000000
 """
@@ -14,7 +14,7 @@ from __future__ import annotations
 import sqlalchemy as sa
 from alembic import op
 
-revision = "0005_record_lifecycle"
+revision = "0004_record_lifecycle"
 down_revision = "0003"
 branch_labels = None
 depends_on = None

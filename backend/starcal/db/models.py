@@ -103,7 +103,11 @@ class Site(Base):
 
 
 class BasePoint(Base):
-    """An astronomical base point: known φ, λ with their σ (seed 001, table 1)."""
+    """A base point: known φ, λ with their σ (seed 001, table 1).
+
+    Astronomical coordinates, or geodetic (GNSS) ones with the deflection of the vertical
+    (ξ, η) that converts them (reductions.deflection): both deflection columns or neither.
+    """
 
     __tablename__ = "base_points"
 
@@ -115,6 +119,8 @@ class BasePoint(Base):
     height_m: Mapped[float] = mapped_column(Double, default=0.0)
     sigma_latitude_arcsec: Mapped[float | None] = mapped_column(Double)
     sigma_longitude_s: Mapped[float | None] = mapped_column(Double)
+    deflection_xi_arcsec: Mapped[float | None] = mapped_column(Double)
+    deflection_eta_arcsec: Mapped[float | None] = mapped_column(Double)
     source: Mapped[str] = mapped_column(Text, default="")
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utcnow)
 
@@ -155,7 +161,7 @@ class Star(Base):
 
 
 class EopUpload(Base):
-    """An uploaded IERS file (finals2000A / Bulletin A); the newest one is installed."""
+    """An uploaded IERS file (finals2000A / Bulletin A); the one activated last is in use."""
 
     __tablename__ = "eop_uploads"
 
@@ -168,6 +174,8 @@ class EopUpload(Base):
     mjd_last: Mapped[float] = mapped_column(Double)
     uploaded_by_id: Mapped[int | None] = mapped_column(ForeignKey("users.id"))
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utcnow)
+    #: the upload activated last is the one every reduction uses (db/eop_store.py)
+    activated_at: Mapped[datetime | None] = mapped_column(UTCDateTime)
 
 
 class Campaign(Base):
@@ -227,6 +235,12 @@ class ObservationSession(Base):
     reviewed_by_id: Mapped[int | None] = mapped_column(ForeignKey("users.id"))
     reviewed_at: Mapped[datetime | None] = mapped_column(UTCDateTime)
     review_comment: Mapped[str] = mapped_column(Text, default="")
+    #: what was approved: the reduction version and the SHA-256 of its canonical report JSON
+    approved_reduction_version: Mapped[int | None] = mapped_column(Integer)
+    approved_report_sha256: Mapped[str | None] = mapped_column(String(64))
+    #: the register as it stood at submission (site, base point, catalog, EOP, options);
+    #: the session's document reads it while submitted or approved (db/lifecycle.py)
+    frozen_context: Mapped[dict | None] = mapped_column(JSON)
 
     observer_user: Mapped[User] = relationship(foreign_keys=[observer_id], lazy="joined")
 

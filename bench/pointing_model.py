@@ -1,6 +1,6 @@
 """Fit a pointing model: StarCal's vectorized fit vs a per-point loop, and correcting readings.
 
-Data: the MMT run ../shared/data/pytelpoint/k_and_e.dat (80 points, six basic terms) and a
+Data: the MMT run tests/data/pytelpoint/k_and_e.dat (80 points, six basic terms) and a
 synthetic run of 20,000 points (seven terms, 1" noise). StarCal's time covers
 ``pointing_model.fit`` (design matrix, SVD, errors, correlations, residuals, outliers).
 The naive way builds the normal equations point by point with ``math`` and solves them
@@ -22,7 +22,7 @@ from starcal.reductions.tpoint_file import read_tpoint
 from timing import best
 
 AS = 206264.80624709636
-MMT = Path(__file__).resolve().parents[1] / ".." / "shared" / "data" / "pytelpoint" / "k_and_e.dat"
+MMT = Path(__file__).resolve().parents[1] / "tests" / "data" / "pytelpoint" / "k_and_e.dat"
 TERMS7 = ("IA", "IE", "CA", "NPAE", "AN", "AW", "TF")
 TRUTH = {"IA": 350.0, "IE": -42.0, "CA": 25.0, "NPAE": -12.0, "AN": 18.0, "AW": -9.0, "TF": 7.5}
 

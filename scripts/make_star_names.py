@@ -1,10 +1,10 @@
 """Build backend/starcal/astro/data/star_names.csv, StarCal's names table.
 
 Proper names, Bayer and Flamsteed designations come from the OS bright-star catalog
-(CC0; ../shared/data/os-bright-star-catalog). Chinese names (中国星名) of the bright
+(CC0; tests/data/os-bright-star-catalog). Chinese names (中国星名) of the bright
 stars field crews use are StarCal's own list below. Run from the repository root:
 
-    python scripts/make_star_names.py ../shared/data/os-bright-star-catalog/os-bright-star-catalog-hip.utf8
+    python scripts/make_star_names.py tests/data/os-bright-star-catalog/os-bright-star-catalog-hip.utf8
 """
 
 import csv

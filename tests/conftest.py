@@ -1,4 +1,4 @@
-"""Suite-wide fixtures: where the shared fixtures live, and the CI rule that nothing skips."""
+"""Suite-wide fixtures: the data files in tests/data, and the CI rule that nothing skips."""
 
 from __future__ import annotations
 
@@ -9,17 +9,15 @@ import pytest
 from starcal.db.scratch import ENGINES, postgres_problem, scratch_database
 
 REPO = Path(__file__).resolve().parents[1]
-#: ../shared beside the repository (DESIGN.md, seeds/, data/)
-SHARED = (REPO / ".." / "shared").resolve()
+#: real data from other projects, with their licences (tests/data/README.md)
+DATA = REPO / "tests" / "data"
 IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
 
 
 @pytest.fixture(scope="session")
-def shared_data() -> Path:
-    path = SHARED / "data"
-    if not path.is_dir():
-        pytest.fail(f"shared fixtures not found at {path}: clone the repository beside shared/")
-    return path
+def data_dir() -> Path:
+    """tests/data: the MMT pointing run and the OS bright-star catalog (see its README)."""
+    return DATA
 
 
 @pytest.fixture(scope="session")

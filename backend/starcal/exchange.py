@@ -1,4 +1,4 @@
-"""The exchange format ``starcal-observations/1`` (DESIGN §4).
+"""The exchange format ``starcal-observations/1`` (docs/design.md §4).
 
 One JSON document is the body of ``POST /api/v1/reductions``, the FILE of
 ``starcal reduce FILE`` and what station software sends. Readings are stored and

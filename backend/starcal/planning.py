@@ -3,13 +3,13 @@
 Two planners, both vectorized (one astropy/ERFA call for all stars × instants of a
 time grid, never a loop over stars):
 
-* :func:`plan_arc_length` — the star arc-length method (DESIGN §1a): stars inside a usable
+* :func:`plan_arc_length` — the star arc-length method (docs/design.md §1a): stars inside a usable
   elevation band for the whole window, spread in azimuth, each with its *untimed* (classic
   mode) tolerance against Polaris: the largest |Δt| between the Polaris and the star
   sighting for which the sky rotation changes the arc by less than 1" (and 0.5"), from
   cos d(Δt) = sin δ0 sin δ1 + cos δ0 cos δ1 cos(α1 − α0 − ω Δt) on apparent places of date.
   Optionally only stars more than 90° from Polaris (the paper's preference).
-* :func:`plan_equal_altitude` — the multi-star equal-altitude method (DESIGN §1d): 12–16
+* :func:`plan_equal_altitude` — the multi-star equal-altitude method (docs/design.md §1d): 12–16
   stars that cross a chosen altitude (as read, refracted) within the hour, balanced over
   the four azimuth quadrants and spaced in time, with crossing instant and azimuth.
 
@@ -46,7 +46,7 @@ from .astro.stars import default_catalog
 from .errors import InputError, Problem
 
 POLARIS_HIP = 11767
-#: sidereal rate ω [rad/s] (DESIGN §1a)
+#: sidereal rate ω [rad/s] (docs/design.md §1a)
 OMEGA_RAD_S = 1.00273781191135448 * 2.0 * np.pi / 86400.0
 #: the paper's fixed untimed rule, for reference: 5 min 24 s for 1", 3 min 49 s for 0.5"
 PAPER_TOLERANCE_1AS_S = 324.0

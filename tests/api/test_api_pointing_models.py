@@ -1,6 +1,6 @@
 """Pointing models stored per instrument and applied by id, over REST, on SQLite and PostgreSQL.
 
-Truths: the fit of the real MMT run (../shared/data/pytelpoint/k_and_e.dat) read back term for
+Truths: the fit of the real MMT run (tests/data/pytelpoint/k_and_e.dat) read back term for
 term; readings corrected by a stored model equal those corrected by the same terms inline,
 and, parsed independently from the file, land on the observed places within the fit's sky
 RMS; an arc-length session reduced with ``pointing_model_id`` reports what the inline
@@ -21,8 +21,8 @@ SESSIONS = "/api/v1/sessions"
 
 
 @pytest.fixture(scope="module")
-def mmt_text(shared_data) -> str:
-    return (shared_data / "pytelpoint" / "k_and_e.dat").read_text()
+def mmt_text(data_dir) -> str:
+    return (data_dir / "pytelpoint" / "k_and_e.dat").read_text()
 
 
 def mmt_points(text: str) -> tuple[np.ndarray, ...]:

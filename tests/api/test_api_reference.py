@@ -38,7 +38,7 @@ def test_default_catalog_listed_and_searchable(api):
     assert api.client.get("/api/v1/catalogs/2147483647/stars", headers=h).status_code == 404
 
 
-def test_import_csv_and_os_bsc(api, shared_data):
+def test_import_csv_and_os_bsc(api, data_dir):
     h = api.h("supervisor")
     csv_text = ("hip,name,ra_deg,dec_deg,pmra_cosdec_masyr,pmdec_masyr,parallax_mas,mag\n"
                 "0,Test A,10.5,20.25,1.5,-2.5,10.0,3.3\n"
@@ -61,7 +61,7 @@ def test_import_csv_and_os_bsc(api, shared_data):
                                                   "content": "hip,ra_deg,dec_deg\n1,400,0\n"}, headers=h)
     assert r.status_code == 422 and r.json()["detail"][0]["field"] == "content: row 2.ra_deg"
 
-    text = (shared_data / "os-bright-star-catalog" / "os-bright-star-catalog-hip.utf8").read_text("utf-8")
+    text = (data_dir / "os-bright-star-catalog" / "os-bright-star-catalog-hip.utf8").read_text("utf-8")
     lines = text.splitlines()[:300]
     r = api.client.post("/api/v1/catalogs", json={"name": uniq("osbsc"), "format": "os-bsc",
                                                   "content": "\n".join(lines)}, headers=h)

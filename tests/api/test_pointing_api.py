@@ -10,8 +10,8 @@ URL = "/api/v1/pointing/fit"
 
 
 @pytest.fixture(scope="module")
-def mmt_text(shared_data) -> str:
-    return (shared_data / "pytelpoint" / "k_and_e.dat").read_text()
+def mmt_text(data_dir) -> str:
+    return (data_dir / "pytelpoint" / "k_and_e.dat").read_text()
 
 
 @pytest.fixture(scope="module")

@@ -47,8 +47,8 @@ def test_default_catalog_is_hipparcos2_to_hp_6_5():
     assert np.degrees(polaris.dec_rad[0]) == pytest.approx(89.2641, abs=1e-3)
 
 
-def test_os_bsc_astrometry_equals_hip2(shared_data):
-    text = (shared_data / "os-bright-star-catalog/os-bright-star-catalog-hip.utf8").read_text("utf-8")
+def test_os_bsc_astrometry_equals_hip2(data_dir):
+    text = (data_dir / "os-bright-star-catalog/os-bright-star-catalog-hip.utf8").read_text("utf-8")
     osbsc, names = read_os_bsc(text)
     assert len(osbsc) > 5000
     hip2 = default_catalog(99.0)

@@ -1,4 +1,4 @@
-"""Equal altitude: truth recovery against an independent pyerfa-atco13 generator (DESIGN §5)."""
+"""Equal altitude: truth recovery against an independent pyerfa-atco13 generator (docs/design.md §5)."""
 
 from __future__ import annotations
 

@@ -10,7 +10,7 @@ from starcal.reductions.tpoint_file import read_tpoint
 
 AS = 206264.80624709636  # arcsec per radian
 
-#: The six basic terms fitted to ../shared/data/pytelpoint/k_and_e.dat (MMT, 2021-08-21,
+#: The six basic terms fitted to tests/data/pytelpoint/k_and_e.dat (MMT, 2021-08-21,
 #: 80 points), TPOINT's sign convention (ideal = raw + Δ, as pytelpoint).
 MMT_TERMS = {"IA": 1209.19, "IE": -12.506, "CA": -5.826, "NPAE": -3.609, "AN": 2.737, "AW": -9.597}
 #: The eight terms MMT quotes for this run ("truths", pytelpoint notebooks/dev.ipynb): TPOINT's fit.
@@ -21,8 +21,8 @@ MMT_PSD = 3.986
 
 
 @pytest.fixture(scope="module")
-def mmt_path(shared_data):
-    return shared_data / "pytelpoint" / "k_and_e.dat"
+def mmt_path(data_dir):
+    return data_dir / "pytelpoint" / "k_and_e.dat"
 
 
 @pytest.fixture(scope="module")

@@ -95,8 +95,8 @@ def test_bad_models_name_the_term(model, field):
     assert err.value.field == field
 
 
-def test_cli_fit_json_and_text(shared_data, capsys):
-    path = str(shared_data / "pytelpoint" / "k_and_e.dat")
+def test_cli_fit_json_and_text(data_dir, capsys):
+    path = str(data_dir / "pytelpoint" / "k_and_e.dat")
     assert main(["pointing", "fit", path, "--terms", "IA,IE,CA,NPAE,AN,AW", "--json"]) == 0
     rep = json.loads(capsys.readouterr().out)
     assert rep["terms"]["IA"] == pytest.approx(1209.19, rel=0.01)

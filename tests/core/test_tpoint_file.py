@@ -15,8 +15,8 @@ Test caption
 
 
 @pytest.fixture(scope="module")
-def mmt_text(shared_data) -> str:
-    return (shared_data / "pytelpoint" / "k_and_e.dat").read_text()
+def mmt_text(data_dir) -> str:
+    return (data_dir / "pytelpoint" / "k_and_e.dat").read_text()
 
 
 def test_reads_the_mmt_run(mmt_text):
@@ -40,9 +40,9 @@ def test_reads_the_mmt_run(mmt_text):
     assert np.degrees(run.raw_elevation_rad[0]) == pytest.approx(77.3475476, abs=1e-12)
 
 
-def test_mmt_raw_log_agrees_with_the_converted_file(mmt_text, shared_data):
+def test_mmt_raw_log_agrees_with_the_converted_file(mmt_text, data_dir):
     """Every TAA/RAA azimuth of MMT's raw log is the file's azimuth after 180° − A."""
-    raw_log = (shared_data / "pytelpoint" / "point_20210821.dat").read_text().splitlines()
+    raw_log = (data_dir / "pytelpoint" / "point_20210821.dat").read_text().splitlines()
     taa = [float(line.split()[2]) for line in raw_log if line.startswith("TAA:")]
     raa = [float(line.split()[2]) for line in raw_log if line.startswith("RAA:")]
     run = read_tpoint(mmt_text)

@@ -146,8 +146,8 @@ def test_catalog_round_trip_is_exact(database):
     assert list(back.label) == list(cat.label)
 
 
-def test_search_stars_by_name_hip_and_sky_box(database, shared_data):
-    path = shared_data / "os-bright-star-catalog" / "os-bright-star-catalog-hip.utf8"
+def test_search_stars_by_name_hip_and_sky_box(database, data_dir):
+    path = data_dir / "os-bright-star-catalog" / "os-bright-star-catalog-hip.utf8"
     text = path.read_text(encoding="utf-8")
     cat, _names = read_os_bsc(text, "osbsc")
     with database.session() as s:

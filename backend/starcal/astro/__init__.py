@@ -1,7 +1,7 @@
 """The astronomy core: catalogs, Earth orientation, apparent and observed places.
 
 Pure functions on numpy arrays; importing this package switches astropy to offline
-operation (no downloads, DESIGN §3).
+operation (no downloads, docs/design.md §3).
 """
 
 from . import eop  # noqa: F401  (configures astropy's IERS for offline use)

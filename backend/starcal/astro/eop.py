@@ -8,7 +8,7 @@ Sources, in order of preference for each instant:
 
 Instants past the end of every table get the table's last (predicted) value and an
 explicit warning that is carried into every result: never a silent zero, never a crash.
-astropy is told never to download (DESIGN §3).
+astropy is told never to download (docs/design.md §3).
 """
 
 from __future__ import annotations
@@ -107,7 +107,7 @@ class EarthOrientation:
     def resolved_table(self, utc: Time) -> QTable:
         """A daily IERS table holding these values, for astropy's polar-motion lookup.
 
-        astropy reads xp, yp from its active IERS table, not from ``Time`` (DESIGN §3);
+        astropy reads xp, yp from its active IERS table, not from ``Time`` (docs/design.md §3);
         this table makes it use ours: the same sources, overrides and edge clamping, on
         whole-day nodes (astropy's IERS interpolation searches on the integer MJD).
         """

@@ -1,4 +1,4 @@
-"""``starcal reduce FILE --json``: reduce an exchange-format file (DESIGN §4).
+"""``starcal reduce FILE --json``: reduce an exchange-format file (docs/design.md §4).
 
 ``--option KEY=VALUE`` (repeatable) sets ``options.KEY`` over the file's own, VALUE read as
 JSON when it is JSON (``mode=classic`` is text, ``pointing_model={"IE": -20}`` an object),

@@ -171,7 +171,7 @@ class EopUpload(Base):
 
 
 class Campaign(Base):
-    """A field campaign bracketed by personal-equation calibrations at a base point (DESIGN §1e)."""
+    """A field campaign bracketed by personal-equation calibrations at a base point (docs/design.md §1e)."""
 
     __tablename__ = "campaigns"
 
@@ -277,7 +277,7 @@ class Reduction(Base):
 
 
 class PointingModel(Base):
-    """A TPOINT-style pointing model kept for an instrument (DESIGN §1c; docs/pointing_model.md).
+    """A TPOINT-style pointing model kept for an instrument (docs/design.md §1c; docs/pointing_model.md).
 
     ``terms`` {term: arcsec} is what ``correct_readings`` and ``options.pointing_model``
     take; ``errors`` {term: sigma_arcsec | null}; ``fit_report`` the whole report of

@@ -342,7 +342,7 @@ def set_exclusion(db: Session, actor: Any, row: m.Sighting, excluded: bool,
 
 def session_document(db: Session, session: m.ObservationSession,
                      sightings: Sequence[m.Sighting], options: dict | None = None) -> dict:
-    """The exchange document (DESIGN §4) of a stored session: what ``reduce`` is given.
+    """The exchange document (docs/design.md §4) of a stored session: what ``reduce`` is given.
 
     Each sighting is its stored raw JSON with the exclusion flag of the row; the session's
     default meteo fills readings that carry none.

@@ -1,4 +1,4 @@
-"""Star arc-length pointing calibration (seed 000; DESIGN §1a), with the paper's gaps closed.
+"""Star arc-length pointing calibration (seed 000; docs/design.md §1a), with the paper's gaps closed.
 
 Each star sighting pairs with a Polaris sighting (:mod:`.pairing`). The measured arc K is
 between the two readings, refraction removed from each with its own meteo

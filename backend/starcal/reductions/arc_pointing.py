@@ -1,4 +1,4 @@
-"""Research mode: TPOINT pointing terms fitted to arc-length residuals (DESIGN §1c).
+"""Research mode: TPOINT pointing terms fitted to arc-length residuals (docs/design.md §1c).
 
 The arc method (:mod:`.arc_length`) needs no exact time or site, and its residuals
 r = d − K (theoretical minus measured arc, arcsec) still carry the instrument's pointing

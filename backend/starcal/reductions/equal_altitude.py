@@ -1,6 +1,6 @@
 """Multi-star approximate equal altitude: latitude, longitude and an altitude term per group.
 
-Paper 001 eq. 1 (DESIGN §1d): sin h = sin φ sin δ + cos φ cos δ cos t, t = S − α + λ.
+Paper 001 eq. 1 (docs/design.md §1d): sin h = sin φ sin δ + cos φ cos δ cos t, t = S − α + λ.
 StarCal evaluates the same model with the full observed-place machinery:
 
 1. ONE vectorized :func:`~starcal.astro.places.observed_places` call for every sighting

@@ -1,4 +1,4 @@
-"""Personal equation (人仪差) of an observer and instrument, and campaigns (paper 001 §3, DESIGN §1e).
+"""Personal equation (人仪差) of an observer and instrument, and campaigns (paper 001 §3, docs/design.md §1e).
 
 At a base point of known longitude: dλ = λ_known − λ_measured in seconds of time (eq. 2),
 from an equal-altitude report (:mod:`.equal_altitude`). Before and after a field campaign the

@@ -1,6 +1,6 @@
 """TPOINT-style alt-az pointing model: terms, least-squares fit, diagnostics, correction.
 
-Terms and signs are Wallace's (TPOINT manual, "The pointing terms"; DESIGN §1c), written in
+Terms and signs are Wallace's (TPOINT manual, "The pointing terms"; docs/design.md §1c), written in
 TPOINT's azimuth convention A' = 180° − A (south = 0, east = 90°; ΔA' > 0 moves the
 telescope to the left as seen from the telescope) so that coefficients are the numbers
 TPOINT prints:
@@ -18,7 +18,7 @@ TPOINT prints:
 Δ is the **correction of a raw reading**: ``ideal = raw + Δ`` (the telescope position
 corrected by the model is where it really points; TPOINT's "corrected minus uncorrected
 telescope position"). This is pytelpoint's (MMT) sense too, and it reproduces the TPOINT
-coefficients MMT quotes for ../shared/data/pytelpoint/k_and_e.dat (IA = +1209.26″,
+coefficients MMT quotes for tests/data/pytelpoint/k_and_e.dat (IA = +1209.26″,
 IE = −2.99″, …, pytelpoint notebooks/dev.ipynb) to 0.004″. Δ is evaluated at the ideal
 place; :func:`correct_readings` inverts ``ideal = raw + Δ(ideal)`` exactly.
 

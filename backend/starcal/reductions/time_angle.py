@@ -1,4 +1,4 @@
-"""Time-angle (hour-angle) pointing calibration (seed 000 eq. 1; DESIGN §1b).
+"""Time-angle (hour-angle) pointing calibration (seed 000 eq. 1; docs/design.md §1b).
 
 Needs exact UTC (≤ 1 ms) and the station's surveyed coordinates: each reading is compared
 with the star's computed observed place — topocentric, refracted with the reading's own

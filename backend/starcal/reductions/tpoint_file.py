@@ -1,6 +1,6 @@
 """Reader of TPOINT's ALTAZ pointing-run files (the lingua franca of pointing data).
 
-Layout (TPOINT manual, "input data"; e.g. ``../shared/data/pytelpoint/k_and_e.dat``):
+Layout (TPOINT manual, "input data"; e.g. ``tests/data/pytelpoint/k_and_e.dat``):
 
 * ``!`` starts a comment (whole line or the rest of a line); blank lines are ignored;
 * the first other line is the **caption** (free text);

@@ -1,4 +1,4 @@
-"""Requirements of the surveying standards as data (DESIGN §1f) and the checker that applies them.
+"""Requirements of the surveying standards as data (docs/design.md §1f) and the checker that applies them.
 
 A rule set is one JSON file per standard and grade under ``rulesets/``; reductions never
 hard-code a threshold, they hand measured values to :meth:`RuleSet.evaluate` and put the

@@ -25,7 +25,7 @@ _DOCUMENT_BODY = {
     "requestBody": {
         "required": True,
         "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Document"}}},
-        "description": "An exchange document (format starcal-observations/1, DESIGN §4)",
+        "description": "An exchange document (format starcal-observations/1, docs/design.md §4)",
     }
 }
 

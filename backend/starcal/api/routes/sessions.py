@@ -172,7 +172,7 @@ def patch_session(session_id: PathId, body: SessionPatch, who: CurrentUser, db: 
 
 @router.get("/{session_id}/document", response_model=dict[str, Any])
 def session_document(session_id: PathId, who: CurrentUser, db: DbSession) -> dict:
-    """The session as an exchange document (DESIGN §4): what ``starcal reduce`` accepts."""
+    """The session as an exchange document (docs/design.md §4): what ``starcal reduce`` accepts."""
     s = load(db, session_id)
     return repo.session_document(db, s, repo.list_sightings(db, s.id))
 

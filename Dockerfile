@@ -1,25 +1,27 @@
 # StarCal server image: the API, the docs and the tablet app, offline (no CDN, no IERS downloads).
-FROM python:3.11-slim
+# Stage 1 builds the wheel (frontend, migrations and alembic.ini inside it as package data);
+# stage 2 installs that wheel: no source tree, no editable install.
+FROM python:3.11-slim AS build
+ENV PIP_NO_CACHE_DIR=1 PIP_DISABLE_PIP_VERSION_CHECK=1
+WORKDIR /src
+COPY pyproject.toml setup.py MANIFEST.in README.md LICENSE CHANGELOG.md alembic.ini ./
+COPY backend ./backend
+COPY migrations ./migrations
+COPY frontend ./frontend
+RUN pip wheel --no-deps -w /dist .
 
+FROM python:3.11-slim
 ENV PYTHONDONTWRITEBYTECODE=1 \
     PYTHONUNBUFFERED=1 \
     PIP_NO_CACHE_DIR=1 \
     PIP_DISABLE_PIP_VERSION_CHECK=1 \
     STARCAL_DATA_DIR=/data
-
-WORKDIR /app
-# dependencies first (cached while only the code changes)
-COPY pyproject.toml README.md ./
-COPY backend/starcal/__init__.py backend/starcal/__init__.py
-RUN pip install -e . && rm -rf backend/starcal.egg-info
-COPY backend ./backend
-COPY migrations ./migrations
-COPY alembic.ini ./
-COPY frontend ./frontend
-RUN pip install --no-deps -e . \
+COPY --from=build /dist /dist
+RUN pip install /dist/starcal-*.whl && rm -rf /dist \
     && useradd --create-home --uid 10001 starcal \
     && mkdir -p /data && chown starcal /data
 USER starcal
+WORKDIR /data
 VOLUME ["/data"]
 EXPOSE 8000
 HEALTHCHECK --interval=10s --timeout=5s --start-period=60s --retries=5 \

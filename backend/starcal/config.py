@@ -41,7 +41,7 @@ class Settings(BaseSettings):
         "review dashboard's first query is fast.",
     )
     frontend_dir: Path | None = Field(
-        default=None, description="Directory served at /; default is the repository's frontend/."
+        default=None, description="Directory served at /; default is the frontend shipped with StarCal."
     )
 
     @field_validator("data_dir")

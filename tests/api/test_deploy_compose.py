@@ -41,14 +41,19 @@ def test_services_ports_healthcheck_and_url():
     assert app["volumes"][0].split(":")[0] in doc["volumes"]
 
 
-def test_dockerfile_copies_what_serve_needs():
+def test_dockerfile_builds_the_wheel_and_installs_it():
     text = (REPO / "Dockerfile").read_text()
-    for path in ("backend", "migrations", "alembic.ini", "frontend", "pyproject.toml"):
-        assert f"COPY {path}" in text, path
-        assert (REPO / path).exists(), path
-    assert '"starcal", "serve", "--host", "0.0.0.0"' in text
+    _, build, final = text.split("\nFROM ")  # two stages: build the wheel, install it
+    for path in ("backend", "migrations", "alembic.ini", "frontend", "pyproject.toml", "setup.py",
+                 "MANIFEST.in", "LICENSE"):
+        assert path in build and (REPO / path).exists(), path
+    assert "pip wheel" in build
+    assert "pip install /dist/starcal-" in final and "-e" not in final.split()
+    assert "COPY backend" not in final and "COPY --from=build /dist" in final
+    assert '"starcal", "serve", "--host", "0.0.0.0"' in final
     ignored = (REPO / ".dockerignore").read_text().split()
-    assert ".venv" in ignored and ".git" in ignored and "migrations" not in ignored
+    assert ".venv" in ignored and ".git" in ignored
+    assert not {"migrations", "frontend", "backend", "setup.py", "LICENSE", "MANIFEST.in"} & set(ignored)
 
 
 def test_docker_compose_config_when_the_client_exists(tmp_path):

@@ -2,7 +2,7 @@
 
 Routers live in :mod:`starcal.api.routes`, one module per resource, each exposing
 ``router``; :data:`ROUTERS` lists them in order (add your module's name there). The
-static frontend (repository ``frontend/`` or ``settings.frontend_dir``) is mounted at
+static frontend (:func:`starcal.resources.frontend_dir` or ``settings.frontend_dir``) is mounted at
 ``/`` after the API, plotly.js from the plotly package at ``/vendor/plotly.min.js`` and
 Swagger UI from the swagger-ui-bundle package under ``/vendor/swagger-ui`` (sites are
 offline: no CDN).
@@ -23,7 +23,7 @@ from fastapi.openapi.docs import get_swagger_ui_html
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse
 from fastapi.staticfiles import StaticFiles
 
-from .. import __version__
+from .. import __version__, resources
 from ..config import Settings, get_settings
 from ..db.session import Database
 from . import errors
@@ -38,11 +38,8 @@ ROUTERS = (
     "history", "review", "exports",
 )
 
-REPO = Path(__file__).resolve().parents[3]
-
-
 def frontend_dir(settings: Settings) -> Path:
-    return Path(settings.frontend_dir) if settings.frontend_dir else REPO / "frontend"
+    return Path(settings.frontend_dir) if settings.frontend_dir else resources.frontend_dir()
 
 
 def plotly_js() -> Path | None:

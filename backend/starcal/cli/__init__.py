@@ -11,6 +11,7 @@ import importlib
 import json
 import sys
 
+from .. import __version__
 from ..errors import InputError
 
 #: command modules (starcal.cli.<name>), each defining ``register(subparsers)``
@@ -25,6 +26,7 @@ class _Parser(argparse.ArgumentParser):
 
 def build_parser() -> argparse.ArgumentParser:
     parser = _Parser(prog="starcal", description="Calibrate instruments against the stars.")
+    parser.add_argument("--version", action="version", version=f"starcal {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, parser_class=_Parser)
     for name in COMMANDS:
         importlib.import_module(f"{__name__}.{name}").register(sub)

@@ -1,19 +1,16 @@
-"""Apply the Alembic migrations (repository ``migrations/``) from code: ``starcal serve`` and tests."""
+"""Apply the Alembic migrations (``migrations/``, see :mod:`starcal.resources`) from code: serve and tests."""
 
 from __future__ import annotations
-
-from pathlib import Path
 
 from alembic import command
 from alembic.config import Config
 
-REPO = Path(__file__).resolve().parents[3]
-ALEMBIC_INI = REPO / "alembic.ini"
+from ..resources import alembic_ini, migrations_dir
 
 
 def alembic_config(url: str) -> Config:
-    cfg = Config(str(ALEMBIC_INI))
-    cfg.set_main_option("script_location", str(REPO / "migrations"))
+    cfg = Config(str(alembic_ini()))
+    cfg.set_main_option("script_location", str(migrations_dir()))
     cfg.attributes["url"] = url
     return cfg
 

@@ -1,7 +1,14 @@
 """``starcal``: the command line. One module per command group, each with ``register``.
 
-Errors StarCal understands (:class:`~starcal.errors.InputError`) end the program with
-exit status 2 and a message naming the argument or field; nothing is printed to stdout.
+Exit status, for every command: 0 done; 2 a usage or input error (bad arguments, an
+unreadable or invalid file, a port already in use — :class:`~starcal.errors.InputError`), with
+a message on stderr naming the argument or field and nothing on stdout; 141 (128 + SIGPIPE,
+as other Unix tools) when the reader of the output went away, e.g. ``| head``, silently; 1 an
+unexpected failure (a bug: the traceback is printed).
+
+Text output (without ``--json``) rounds numbers for people (:mod:`.text`); ``--json`` keeps
+full precision. To add a command, write ``starcal/cli/<name>.py`` with
+``register(subparsers)`` and add its name to :data:`COMMANDS`.
 """
 
 from __future__ import annotations
@@ -9,6 +16,7 @@ from __future__ import annotations
 import argparse
 import importlib
 import json
+import os
 import sys
 
 from .. import __version__
@@ -33,11 +41,20 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: exit status when stdout's reader has gone (128 + SIGPIPE)
+EXIT_BROKEN_PIPE = 141
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
-        return int(args.func(args) or 0)
+        rc = int(args.func(args) or 0)
+        sys.stdout.flush()  # a closed pipe shows here, not at interpreter exit
+        return rc
+    except BrokenPipeError:
+        _silence_stdout()
+        return EXIT_BROKEN_PIPE
     except InputError as exc:
         as_json = getattr(args, "json", False)
         if as_json:
@@ -46,6 +63,15 @@ def main(argv: list[str] | None = None) -> int:
             where = f"{p.field}: " if p.field else ""
             print(f"starcal: error: {where}{p.message}", file=sys.stderr)
         return 2
+
+
+def _silence_stdout() -> None:
+    """After a broken pipe: point stdout at /dev/null so Python's final flush stays quiet."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (OSError, ValueError):  # stdout without a file descriptor (tests capture it)
+        pass
 
 
 def emit(obj, as_json: bool, text: str | None = None) -> None:

@@ -28,6 +28,7 @@ def run_find(args: argparse.Namespace) -> int:
     from ..astro.names import names_table, resolve_hip
     from ..astro.stars import star_by_hip
     from . import emit
+    from .text import dms, hms
 
     hip = resolve_hip(args.name, "name")
     star = star_by_hip(hip)
@@ -40,8 +41,19 @@ def run_find(args: argparse.Namespace) -> int:
     if star is not None:
         out.update(ra_deg=float(np.degrees(star.ra_rad[0])), dec_deg=float(np.degrees(star.dec_rad[0])),
                    mag=float(star.mag[0]), epoch_jd_tt=float(star.epoch_jd_tt[0]))
-    emit(out, args.json, f"HIP {hip}: {', '.join(out['names']) or '(no names)'}")
+    text = f"HIP {hip}: {', '.join(out['names']) or '(no names)'}"
+    if star is not None:
+        epoch = _julian_year(out["epoch_jd_tt"])
+        text += (f"\n  RA {hms(out['ra_deg'])}  Dec {dms(out['dec_deg'])}  (ICRS, epoch J{epoch})"
+                 f"\n  magnitude {out['mag']:.2f}")
+    else:
+        text += "\n  not in the default catalog (fainter than STARCAL_CATALOG_MAX_MAG?)"
+    emit(out, args.json, text)
     return 0
+
+
+def _julian_year(jd_tt: float) -> str:
+    return f"{2000.0 + (jd_tt - 2451545.0) / 365.25:.2f}"
 
 
 def run_check(args: argparse.Namespace) -> int:

@@ -54,6 +54,7 @@ def run_combine(args: argparse.Namespace) -> int:
     from ..reductions.personal_equation import combine
     from ..standards import load_rule_set
     from . import emit
+    from .summary import check_line
 
     eop_dir = get_settings().eop_dir
     rule_set = load_rule_set(args.rule_set, args.grade, field="--rule-set")
@@ -66,9 +67,7 @@ def run_combine(args: argparse.Namespace) -> int:
         f"change {out['change_s']:+.4f} s, {out['interval_days']:.0f} days apart)",
         f"rule set {rule_set.name} ({rule_set.edition}) grade {rule_set.grade}",
     ]
-    for c in out["checks"]:
-        lines.append(f"  {'PASS' if c['passed'] else 'FAIL'} {c['rule']}: {c['value']} {c['op']} "
-                     f"{c['limit']} {c['unit']}")
+    lines += [check_line(c) for c in out["checks"]]
     for f in out.get("field_longitudes", []):
         lines.append(f"  field longitude {f['observed_deg']:.7f}° -> {f['corrected_deg']:.7f}°")
     lines += [f"warning: {w}" for w in out["warnings"]]

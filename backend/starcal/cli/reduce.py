@@ -1,4 +1,6 @@
-"""``starcal reduce FILE --json``: reduce an exchange-format file (docs/design.md §4).
+"""``starcal reduce FILE [--json]``: reduce an exchange-format file (docs/design.md §4).
+
+Without ``--json`` a summary for people (:mod:`.summary`); with it the whole report.
 
 ``--option KEY=VALUE`` (repeatable) sets ``options.KEY`` over the file's own, VALUE read as
 JSON when it is JSON (``mode=classic`` is text, ``pointing_model={"IE": -20}`` an object),
@@ -51,6 +53,7 @@ def run(args: argparse.Namespace) -> int:
     from ..exchange import loads
     from ..reductions import ReductionContext, reduce_document
     from . import emit
+    from .summary import summarize
 
     if args.file == "-":
         text = sys.stdin.read()
@@ -63,6 +66,6 @@ def run(args: argparse.Namespace) -> int:
     if args.skip_bad:
         doc.options = {**doc.options, "skip_bad_sightings": True}
     report = reduce_document(doc, ReductionContext(eop_dir=get_settings().eop_dir))
-    emit(report, True)
+    emit(report, args.json, summarize(report))
     return 0
 

@@ -8,13 +8,51 @@ printed once.
 from __future__ import annotations
 
 import argparse
+import errno
+import socket
+
+from ..errors import InputError
+
+
+def _port(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a port number") from None
+    if not 1 <= value <= 65535:
+        raise argparse.ArgumentTypeError(f"{value} is outside 1..65535")
+    return value
+
+
+def _workers(text: str) -> int:
+    try:
+        value = int(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number") from None
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"{value}: at least 1 worker")
+    return value
+
+
+def check_port_free(host: str, port: int) -> None:
+    """Refuse (exit 2, naming --port) a port another program already listens on."""
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    with socket.socket(family, socket.SOCK_STREAM) as s:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)  # as uvicorn: TIME_WAIT is fine
+        try:
+            s.bind((host, port))
+        except OSError as exc:
+            if exc.errno == errno.EADDRINUSE:
+                raise InputError(f"port {port} on {host} is already in use (another starcal serve?): "
+                                 "stop that program or choose another --port", "--port") from None
+            raise InputError(f"cannot listen on {host}:{port}: {exc.strerror}", "--host") from None
 
 
 def register(sub) -> None:
     p = sub.add_parser("serve", help="run the StarCal server (API, docs and the tablet app)")
     p.add_argument("--host", default=None, help="interface to listen on (default STARCAL_HOST, 127.0.0.1)")
-    p.add_argument("--port", type=int, default=None, help="port (default STARCAL_PORT, 8000)")
-    p.add_argument("--workers", type=int, default=1,
+    p.add_argument("--port", type=_port, default=None, help="port (default STARCAL_PORT, 8000)")
+    p.add_argument("--workers", type=_workers, default=1,
                    help="worker processes (default 1; more suit PostgreSQL, SQLite has one writer)")
     p.add_argument("--migrate-only", action="store_true",
                    help="apply migrations, load the catalog, create admin, then exit")
@@ -27,6 +65,10 @@ def run(args: argparse.Namespace) -> int:
     from ..db.session import Database
 
     settings = get_settings()
+    host = args.host or settings.host
+    port = args.port or settings.port
+    if not args.migrate_only:
+        check_port_free(host, port)
     settings.data_dir.mkdir(parents=True, exist_ok=True)
     database = Database(settings.effective_database_url)
     result = bootstrap(database, admin_password=settings.admin_password,
@@ -47,8 +89,6 @@ def run(args: argparse.Namespace) -> int:
 
     from ..api.app import create_app
 
-    host = args.host or settings.host
-    port = args.port or settings.port
     url_db = database.engine.url.render_as_string(hide_password=True)
     print(f"starcal: serving http://{host}:{port}/ (API docs at /docs) on {url_db}", flush=True)
     common = {"host": host, "port": port, "log_level": "info", "proxy_headers": True,

@@ -14,12 +14,24 @@ def _arc_length(rep: dict) -> list[str]:
     if rep.get("n_over_tolerance"):
         lines.append(f"  {rep['n_over_tolerance']} pair(s) beyond their time tolerance")
     fit = rep.get("pointing_fit")
-    if isinstance(fit, dict) and isinstance(fit.get("terms"), list):
-        lines.append("  pointing terms fitted to the arcs:")
-        for t in fit["terms"]:
-            lines.append(f"    {t.get('term', ''):6s} {num(t.get('value_arcsec'), '″', signed=True)}"
-                         f" ± {num(t.get('sigma_arcsec'), '″')}")
+    if isinstance(fit, dict) and isinstance(fit.get("terms"), dict):
+        errors = fit.get("errors") or {}
+        lines.append(f"  pointing terms fitted to the arcs (RMS {num(fit.get('rms_before_arcsec'), '″')}"
+                     f" → {num(fit.get('rms_after_arcsec'), '″')}):")
+        for term, value in fit["terms"].items():
+            lines.append(f"    {term:6s} {num(value, '″', signed=True)} ± {num(errors.get(term), '″')}")
+        if fit.get("unobservable"):
+            lines.append(f"    not seen by the arcs: {', '.join(fit['unobservable'])}")
     return lines
+
+
+def _model_lines(rep: dict) -> list[str]:
+    """Readings corrected by a pointing model first: what it explained."""
+    model = rep.get("pointing_model")
+    if not isinstance(model, dict) or not isinstance(model.get("explained_arcsec"), dict):
+        return []
+    return ["  corrected by a pointing model first; it explains "
+            + ", ".join(f"{k} {num(v, '″', signed=True)}" for k, v in model["explained_arcsec"].items())]
 
 
 def _time_angle(rep: dict) -> list[str]:
@@ -56,7 +68,7 @@ def check_line(c: dict) -> str:
 def summarize(rep: dict) -> str:
     """A few lines for people; unknown methods get their method name and the pointer to --json."""
     method = rep.get("method", "")
-    lines = METHODS.get(method, lambda r: [str(method)])(rep)
+    lines = METHODS.get(method, lambda r: [str(method)])(rep) + _model_lines(rep)
     checks = rep.get("checks") or []
     if checks:
         rule_set = rep.get("rule_set") or {}

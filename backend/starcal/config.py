@@ -35,6 +35,8 @@ class Settings(BaseSettings):
         default=6.5, description="Faintest Hipparcos Hp magnitude loaded into the default catalog."
     )
     max_body_bytes: int = 5 * 1024 * 1024
+    log_format: str = Field(default="text", description="Log records as `text` or `json` (one a line).")
+    log_level: str = Field(default="info", description="debug, info, warning or error.")
     warm_history_on_start: bool = Field(
         default=True,
         description="Read the history summaries in the background at start-up, so the "

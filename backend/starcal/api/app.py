@@ -28,6 +28,7 @@ from ..config import Settings, get_settings
 from ..db.session import Database
 from . import errors
 from .body import BodyLimit
+from .request_id import RequestId
 from .security import secret_key
 
 #: router modules under starcal.api.routes, included in this order under their own prefixes
@@ -159,6 +160,7 @@ def create_app(settings: Settings | None = None, database: Database | None = Non
     app.state.secret_key = secret_key(settings)
     errors.install(app)
     app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes)
+    app.add_middleware(RequestId)  # outermost: every answer, and every log line, has an id
     for name in ROUTERS:
         module = importlib.import_module(f"{__package__}.routes.{name}")
         app.include_router(module.router)

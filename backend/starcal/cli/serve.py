@@ -1,5 +1,9 @@
 """``starcal serve``: migrate, load the default catalog once, create ``admin``, serve API + frontend.
 
+Logging is configured first (:mod:`starcal.logs`: STARCAL_LOG_FORMAT, STARCAL_LOG_LEVEL) and
+the start-up facts — version, database, catalog, Earth-orientation source — are logged at
+info. A port already in use is refused with exit status 2 before anything else happens.
+
 The database is SQLite in STARCAL_DATA_DIR by default, or STARCAL_DATABASE_URL. On first
 start the ``admin`` account gets STARCAL_ADMIN_PASSWORD, or a generated password that is
 printed once.
@@ -9,9 +13,12 @@ from __future__ import annotations
 
 import argparse
 import errno
+import logging
 import socket
 
 from ..errors import InputError
+
+log = logging.getLogger("starcal.serve")
 
 
 def _port(text: str) -> int:
@@ -56,23 +63,58 @@ def register(sub) -> None:
                    help="worker processes (default 1; more suit PostgreSQL, SQLite has one writer)")
     p.add_argument("--migrate-only", action="store_true",
                    help="apply migrations, load the catalog, create admin, then exit")
+    p.add_argument("--no-migrate", action="store_true",
+                   help="do not apply migrations (another process did: e.g. docker compose's "
+                        "one-shot `migrate` service, before several app replicas start)")
     p.set_defaults(func=run)
+
+
+def log_startup_facts(settings, database) -> None:
+    """Version, database, catalog and Earth-orientation source, at info, once per start."""
+    from astropy.time import Time
+
+    from .. import __version__
+    from ..astro import eop
+    from ..astro.stars import default_catalog
+
+    log.info("starcal %s starting", __version__)
+    log.info("database: %s", database.engine.url.render_as_string(hide_password=True))
+    catalog = default_catalog(settings.catalog_max_mag)
+    log.info("catalog: %s (%d stars)", catalog.description, len(catalog))
+    now = eop.earth_orientation(Time.now(), None, settings.eop_dir)
+    state = "predicted" if bool(now.predicted) else "measured"
+    log.info("Earth orientation: %s (now %s)", "; ".join(now.sources), state)
+
+
+def app_factory():
+    """The app of each worker process (``--workers N``): logging configured there too."""
+    from ..api.app import create_app
+    from ..config import get_settings
+    from ..logs import configure_logging
+
+    settings = get_settings()
+    configure_logging(settings.log_format, settings.log_level)
+    return create_app(settings)
 
 
 def run(args: argparse.Namespace) -> int:
     from ..config import get_settings
     from ..db.bootstrap import bootstrap
     from ..db.session import Database
+    from ..logs import configure_logging
 
     settings = get_settings()
+    configure_logging(settings.log_format, settings.log_level)
     host = args.host or settings.host
     port = args.port or settings.port
     if not args.migrate_only:
         check_port_free(host, port)
     settings.data_dir.mkdir(parents=True, exist_ok=True)
     database = Database(settings.effective_database_url)
+    if args.no_migrate and args.migrate_only:
+        raise InputError("--migrate-only and --no-migrate contradict each other", "--no-migrate")
     result = bootstrap(database, admin_password=settings.admin_password,
-                       catalog_max_mag=settings.catalog_max_mag)
+                       catalog_max_mag=settings.catalog_max_mag, migrate=not args.no_migrate)
     if result.catalog_loaded:
         print(f"starcal: loaded the default catalog (Hipparcos-2, Hp <= {settings.catalog_max_mag:g})",
               flush=True)
@@ -81,6 +123,7 @@ def run(args: argparse.Namespace) -> int:
         print(f"    {result.generated_password}", flush=True)
     elif result.admin_created:
         print("starcal: created user 'admin' with STARCAL_ADMIN_PASSWORD", flush=True)
+    log_startup_facts(settings, database)
     database.dispose()
     if args.migrate_only:
         return 0
@@ -91,10 +134,11 @@ def run(args: argparse.Namespace) -> int:
 
     url_db = database.engine.url.render_as_string(hide_password=True)
     print(f"starcal: serving http://{host}:{port}/ (API docs at /docs) on {url_db}", flush=True)
-    common = {"host": host, "port": port, "log_level": "info", "proxy_headers": True,
-              "forwarded_allow_ips": "*"}
+    # log_config=None: uvicorn's records go through StarCal's handler (text or JSON, request id)
+    common = {"host": host, "port": port, "log_level": settings.log_level.strip().lower(),
+              "log_config": None, "proxy_headers": True, "forwarded_allow_ips": "*"}
     if args.workers > 1:  # each worker builds the app from the same environment
-        uvicorn.run("starcal.api.app:create_app", factory=True, workers=args.workers, **common)
+        uvicorn.run("starcal.cli.serve:app_factory", factory=True, workers=args.workers, **common)
     else:
         uvicorn.run(create_app(settings), **common)
     return 0

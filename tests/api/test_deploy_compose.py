@@ -1,8 +1,11 @@
-"""docker-compose.yml and the Dockerfile: PostgreSQL with a healthcheck and a named volume,
-the app built here, migrating, then serving on 0.0.0.0 with STARCAL_DATABASE_URL at `db`."""
+"""docker-compose.yml and the Dockerfile: PostgreSQL with a healthcheck and a named volume, a
+one-shot `migrate` service, then the app (the wheel built here) serving on 0.0.0.0 without
+migrating again, both with STARCAL_DATABASE_URL at `db` and the shared signing key; the file
+resolved by `docker compose config` (or Debian's docker-compose), required in CI."""
 
 from __future__ import annotations
 
+import os
 import shutil
 import subprocess
 from pathlib import Path
@@ -11,6 +14,7 @@ import yaml
 from sqlalchemy.engine import make_url
 
 REPO = Path(__file__).resolve().parents[2]
+IN_CI = os.environ.get("CI", "").lower() in ("1", "true", "yes")
 
 
 def compose() -> dict:
@@ -19,26 +23,32 @@ def compose() -> dict:
 
 def test_services_ports_healthcheck_and_url():
     doc = compose()
-    assert set(doc["services"]) == {"db", "app"}
-    db, app = doc["services"]["db"], doc["services"]["app"]
+    assert set(doc["services"]) == {"db", "migrate", "app"}
+    db, migrate, app = (doc["services"][k] for k in ("db", "migrate", "app"))
     assert db["image"].startswith("postgres:")
     assert "pg_isready" in " ".join(db["healthcheck"]["test"])
     volume = db["volumes"][0].split(":")
     assert volume[1] == "/var/lib/postgresql/data" and volume[0] in doc["volumes"]  # named volume
 
-    assert app["build"] == "."
+    # migrations once: the one-shot service migrates, the app starts after it without migrating
+    assert migrate["command"] == ["starcal", "serve", "--migrate-only"] and migrate["restart"] == "no"
+    assert migrate["depends_on"]["db"]["condition"] == "service_healthy"
+    assert app["depends_on"]["migrate"]["condition"] == "service_completed_successfully"
     assert app["depends_on"]["db"]["condition"] == "service_healthy"
+    assert "--no-migrate" in app["command"] and "--migrate-only" not in app["command"]
+    assert " ".join(app["command"]).startswith("starcal serve --no-migrate --host 0.0.0.0")
     assert app["ports"] == ["8000:8000"]
-    command = " ".join(app["command"])
-    assert command.index("--migrate-only") < command.index("serve --host 0.0.0.0")
-    url = make_url(app["environment"]["STARCAL_DATABASE_URL"].replace("${STARCAL_DB_PASSWORD:-starcal}",
-                                                                      "pw"))
-    assert url.get_backend_name() == "postgresql" and url.get_driver_name() == "psycopg"
-    assert url.host == "db" and url.port == 5432
-    assert url.username == db["environment"]["POSTGRES_USER"]
-    assert url.database == db["environment"]["POSTGRES_DB"]
+    for service in (migrate, app):  # one image, one database, one signing key, one data volume
+        assert service["build"] == "." and service["image"] == app["image"]
+        env = service["environment"]
+        assert env["STARCAL_SECRET_KEY"] == "${STARCAL_SECRET_KEY:-}"
+        url = make_url(env["STARCAL_DATABASE_URL"].replace("${STARCAL_DB_PASSWORD:-starcal}", "pw"))
+        assert url.get_backend_name() == "postgresql" and url.get_driver_name() == "psycopg"
+        assert url.host == "db" and url.port == 5432
+        assert url.username == db["environment"]["POSTGRES_USER"]
+        assert url.database == db["environment"]["POSTGRES_DB"]
+        assert service["volumes"] == ["appdata:/data"] and "appdata" in doc["volumes"]
     assert "/api/v1/health" in " ".join(app["healthcheck"]["test"])
-    assert app["volumes"][0].split(":")[0] in doc["volumes"]
 
 
 def test_dockerfile_builds_the_wheel_and_installs_it():
@@ -56,17 +66,30 @@ def test_dockerfile_builds_the_wheel_and_installs_it():
     assert not {"migrations", "frontend", "backend", "setup.py", "LICENSE", "MANIFEST.in"} & set(ignored)
 
 
-def test_docker_compose_config_when_the_client_exists(tmp_path):
+def compose_client() -> list[str] | None:
+    """`docker compose` (the v2 plugin) or Debian's `docker-compose`, whichever is installed."""
     docker = shutil.which("docker")
-    has_compose = docker is not None and subprocess.run(
-        [docker, "compose", "version"], capture_output=True, timeout=30).returncode == 0
-    if not has_compose:  # the YAML is still checked above; `config` needs the compose plugin
+    if docker and subprocess.run([docker, "compose", "version"], capture_output=True,
+                                 timeout=30).returncode == 0:
+        return [docker, "compose"]
+    legacy = shutil.which("docker-compose")
+    return [legacy] if legacy else None
+
+
+def test_docker_compose_config_resolves_the_file(tmp_path):
+    client = compose_client()
+    if client is None:
+        # .ci/run installs Debian's docker-compose: in CI the client must be there
+        assert not IN_CI, "no docker compose client: .ci/run should have installed docker-compose"
         assert yaml.safe_load((REPO / "docker-compose.yml").read_text())["services"]
         return
-    out = subprocess.run([docker, "compose", "-f", str(REPO / "docker-compose.yml"), "config"],
-                         capture_output=True, text=True, timeout=60, cwd=REPO)
+    env = {"PATH": os.environ.get("PATH", ""), "HOME": str(tmp_path), "STARCAL_SECRET_KEY": "shared-key-1"}
+    out = subprocess.run([*client, "-f", str(REPO / "docker-compose.yml"), "config"], capture_output=True,
+                         text=True, timeout=120, cwd=REPO, env=env)
     assert out.returncode == 0, out.stderr
-    resolved = yaml.safe_load(out.stdout)
-    env = resolved["services"]["app"]["environment"]
-    assert env["STARCAL_DATABASE_URL"].startswith("postgresql+psycopg://starcal:")
-    assert "@db:5432/starcal" in env["STARCAL_DATABASE_URL"]
+    resolved = yaml.safe_load(out.stdout)["services"]
+    for name in ("migrate", "app"):
+        env = resolved[name]["environment"]
+        assert env["STARCAL_DATABASE_URL"] == "postgresql+psycopg://starcal:starcal@db:5432/starcal"
+        assert env["STARCAL_SECRET_KEY"] == "shared-key-1"
+    assert resolved["app"]["depends_on"]["migrate"]["condition"] == "service_completed_successfully"

@@ -126,6 +126,9 @@ def run(args: argparse.Namespace) -> int:
     log_startup_facts(settings, database)
     database.dispose()
     if args.migrate_only:
+        from ..api.security import secret_key
+
+        secret_key(settings)  # made now, once, when not in STARCAL_SECRET_KEY: replicas then share it
         return 0
 
     import uvicorn

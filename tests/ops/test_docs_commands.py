@@ -82,8 +82,9 @@ def test_the_docs_have_commands_to_run():
     assert sum(len(v) for v in found.values()) >= 20
 
 
-@pytest.fixture(scope="module")
+@pytest.fixture
 def workdir(tmp_path_factory) -> Path:
+    """A fresh one per document: the files a document writes (backups, fit.json) stay its own."""
     work = tmp_path_factory.mktemp("docs")
     (work / "tests").mkdir()
     (work / "tests" / "data").symlink_to(REPO / "tests" / "data")

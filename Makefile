@@ -15,12 +15,12 @@ $(STAMP): pyproject.toml
 serve: $(STAMP)  ## set up, then run StarCal on SQLite at http://127.0.0.1:8000
 	$(BIN)/starcal serve
 
-test: $(STAMP)  ## set up, then run ruff and the whole test suite
-	$(BIN)/ruff check backend tests bench migrations
+test: lint  ## set up, lint, then run the whole test suite
 	$(BIN)/python -m pytest -n 2 --dist loadfile $(PYTEST_ARGS)
 
-lint: $(STAMP)
-	$(BIN)/ruff check backend tests bench migrations
+lint: $(STAMP)  ## ruff, and the import contracts of pyproject.toml (import-linter)
+	$(BIN)/ruff check backend tests bench migrations scripts setup.py
+	$(BIN)/lint-imports
 
 bench: $(STAMP)
 	for b in bench/*.py; do $(BIN)/python $$b || exit 1; done

@@ -26,10 +26,10 @@ from ...errors import InputError
 from ...exchange import Document, parse_document, problems_from_validation
 from ...reductions import pointing_model as pm
 from ...reductions import pointing_session as ps
+from .. import stored_pointing_models as pointing_models
 from ..deps import CurrentUser, DbSession
 from ..errors import ERROR_RESPONSES, ApiError
 from ..schemas import MAX_ID
-from . import pointing_models
 from ._common import get_or_404, jsonable, reduction_context
 
 router = APIRouter(prefix="/api/v1/pointing", tags=["pointing"], responses=ERROR_RESPONSES)

@@ -12,11 +12,11 @@ from starlette.concurrency import run_in_threadpool
 
 from ...db import repo
 from ...exchange import parse_document, wants_skip_bad
+from .. import stored_pointing_models as pointing_models
 from ..body import read_json
 from ..deps import CurrentUser, DbSession
 from ..errors import ERROR_RESPONSES
 from ..schemas import Method, QueryId, ReductionHistoryItem, Status
-from . import pointing_models
 from ._common import reduction_context, run_reduction
 
 router = APIRouter(prefix="/api/v1/reductions", tags=["reductions"], responses=ERROR_RESPONSES)

@@ -21,6 +21,7 @@ from ...db import models as m
 from ...db.base import utcnow
 from ...errors import InputError, Problem
 from ...exchange import Document, SightingIn, problems_from_validation
+from .. import stored_pointing_models as pointing_models
 from ..body import read_json
 from ..deps import CurrentUser, DbSession, Principal, commit
 from ..errors import ERROR_RESPONSES, ApiError, conflict, forbidden
@@ -37,7 +38,6 @@ from ..schemas import (
     SightingOut,
     Status,
 )
-from . import pointing_models
 from ._common import check_references, get_or_404, reduction_context, run_reduction
 
 router = APIRouter(prefix="/api/v1/sessions", tags=["sessions"], responses=ERROR_RESPONSES)

@@ -1,0 +1,40 @@
+"""The import contracts of pyproject.toml (run by `make lint`): the core never imports db, api
+or cli; routers never import each other. The router contract must name every router the app
+mounts, and `lint-imports` must keep both contracts — stale exceptions are errors there."""
+
+from __future__ import annotations
+
+import os
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+from ops_support import REPO
+from starcal.api.app import ROUTERS
+
+CONTRACTS = {c["id"]: c for c in tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["importlinter"]
+             ["contracts"]}
+
+
+def test_the_router_contract_names_every_router():
+    assert CONTRACTS["routers"]["type"] == "independence"
+    assert CONTRACTS["routers"]["modules"] == [f"starcal.api.routes.{name}" for name in ROUTERS]
+    assert CONTRACTS["routers"]["unmatched_ignore_imports_alerting"] == "error"
+
+
+def test_the_core_contract_covers_the_core():
+    core = CONTRACTS["core"]
+    assert core["type"] == "forbidden"
+    assert set(core["source_modules"]) == {"starcal.astro", "starcal.reductions", "starcal.standards"}
+    assert {"starcal.db", "starcal.api"} <= set(core["forbidden_modules"])
+
+
+def test_lint_imports_keeps_the_contracts(tmp_path):
+    tool = Path(sys.executable).with_name("lint-imports")
+    path = os.pathsep.join([str(REPO / "backend"), os.environ.get("PYTHONPATH", "")])
+    env = {**os.environ, "PYTHONPATH": path}
+    proc = subprocess.run([str(tool), "--no-cache"], cwd=REPO, capture_output=True, text=True, timeout=300,
+                          env=env)
+    assert proc.returncode == 0, proc.stdout + proc.stderr
+    assert "2 kept, 0 broken" in proc.stdout

@@ -14,6 +14,7 @@ its words as argv, which saves a Python start-up per line; the others run with b
 
 from __future__ import annotations
 
+import logging
 import os
 import re
 import shlex
@@ -99,6 +100,8 @@ def run_line(line: str, workdir: Path, env: dict, monkeypatch, capsys) -> tuple[
     code = line.split("#")[0]
     words = shlex.split(code)
     if words[0] == "starcal" and not SHELL.search(code) and not ENV_ASSIGNMENT.match(words[0]):
+        root = logging.getLogger()
+        saved = list(root.handlers), root.level  # `serve --migrate-only` configures logging
         with monkeypatch.context() as m:
             m.chdir(workdir)
             m.setenv("STARCAL_DATA_DIR", env["STARCAL_DATA_DIR"])
@@ -110,6 +113,8 @@ def run_line(line: str, workdir: Path, env: dict, monkeypatch, capsys) -> tuple[
                 rc = exc.code if isinstance(exc.code, int) else 1
             finally:
                 get_settings.cache_clear()
+                root.handlers[:] = saved[0]
+                root.setLevel(saved[1])
         out, err = capsys.readouterr()
         return rc, out, err
     proc = subprocess.run(["bash", "-c", line], cwd=workdir, env=env, capture_output=True, text=True,

@@ -352,7 +352,7 @@ def _known_from_base_point(doc: dict[str, Any], bp: dict[str, Any]) -> None:
 
 def session_document(db: Session, session: m.ObservationSession,
                      sightings: Sequence[m.Sighting], options: dict | None = None) -> dict:
-    """The exchange document (DESIGN §4) of a stored session: what ``reduce`` is given.
+    """The exchange document (docs/design.md §4) of a stored session: what ``reduce`` is given.
 
     A base point's coordinates become ``known_*``; a geodetic base point's deflection of the
     vertical goes into the site block (``site.deflection_*``), where the reduction reads it.

@@ -87,6 +87,13 @@ def reduction_context(request: Request, db: Session, catalog_id: int | None,
     return ApiReductionContext(catalog=catalog, eop_dir=eop_dir, eop_upload=eop_store.upload_ref(upload))
 
 
+def end_lookups(db: Session) -> None:
+    """End the transaction of the lookups a stateless reduction made (catalog, EOP upload, stored
+    model) before it computes: on SQLite every transaction holds the process's writer queue, so
+    concurrent reductions would otherwise wait for each other and block ingest meanwhile."""
+    db.rollback()
+
+
 @dataclass
 class ApiReductionContext(ReductionContext):
     """The context, and the EOP upload in use (from the database: the same in every process)."""

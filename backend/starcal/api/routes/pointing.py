@@ -30,7 +30,7 @@ from .. import stored_pointing_models as pointing_models
 from ..deps import CurrentUser, DbSession
 from ..errors import ERROR_RESPONSES, ApiError
 from ..schemas import MAX_ID
-from ._common import get_or_404, jsonable, reduction_context
+from ._common import end_lookups, get_or_404, jsonable, reduction_context
 
 router = APIRouter(prefix="/api/v1/pointing", tags=["pointing"], responses=ERROR_RESPONSES)
 
@@ -123,6 +123,7 @@ async def fit(body: PointingFitIn, request: Request, who: CurrentUser, db: DbSes
         ctx = reduction_context(request, db, None)
     elif body.session_id is not None:
         doc, ctx = _session_document(request, db, body.session_id)
+    end_lookups(db)
     report = await run_in_threadpool(_fit, body, doc, ctx)
     if body.session_id is not None:  # so a model stored from this report can say where it came from
         report["source"]["session_id"] = body.session_id

@@ -17,7 +17,7 @@ from ..body import read_json
 from ..deps import CurrentUser, DbSession
 from ..errors import ERROR_RESPONSES
 from ..schemas import Method, QueryId, ReductionHistoryItem, Status
-from ._common import reduction_context, run_reduction
+from ._common import end_lookups, reduction_context, run_reduction
 
 router = APIRouter(prefix="/api/v1/reductions", tags=["reductions"], responses=ERROR_RESPONSES)
 
@@ -40,6 +40,7 @@ async def reduce(request: Request, who: CurrentUser, db: DbSession) -> JSONRespo
     stored_model = pointing_models.apply_to_document(db, data)
     doc = parse_document(data, skip_bad=wants_skip_bad(data))
     ctx = reduction_context(request, db, None)
+    end_lookups(db)
     report = await run_in_threadpool(run_reduction, doc, ctx)
     if stored_model is not None:
         pointing_models.record_in_report(report, stored_model)

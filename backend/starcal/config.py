@@ -35,6 +35,19 @@ class Settings(BaseSettings):
         default=6.5, description="Faintest Hipparcos Hp magnitude loaded into the default catalog."
     )
     max_body_bytes: int = 5 * 1024 * 1024
+    login_free_failures_per_user: int = Field(
+        default=5, ge=1, description="Failed sign-ins per username before back-off starts.")
+    login_free_failures_per_client: int = Field(
+        default=20, ge=1, description="Failed sign-ins per client address before back-off starts.")
+    login_max_backoff_s: float = Field(
+        default=900.0, gt=0, description="Longest wait imposed after repeated failed sign-ins, s.")
+    login_concurrency: int = Field(
+        default=2, ge=1, description="Password verifications run at once (argon2 is CPU-bound).")
+    login_queue_max: int = Field(
+        default=64, ge=1, description="Sign-ins waiting at once; more are refused (429).")
+    forwarded_allow_ips: str = Field(
+        default="", description="Proxy addresses whose X-Forwarded-For / -Proto are trusted "
+        "(comma-separated, as uvicorn's --forwarded-allow-ips); default: none.")
     warm_history_on_start: bool = Field(
         default=True,
         description="Read the history summaries in the background at start-up, so the "

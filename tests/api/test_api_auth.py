@@ -72,7 +72,7 @@ def test_expired_tampered_and_disabled_tokens(api):
 def test_station_key_lifecycle(api):
     c = api.client
     r = c.post("/api/v1/api-keys", json={"name": "station A", "user_id": api.users["observer"]},
-               headers=api.h("supervisor"))
+               headers=api.h("admin"))
     assert r.status_code == 201, r.text
     created = r.json()
     key = created["key"]
@@ -94,12 +94,13 @@ def test_station_key_lifecycle(api):
     assert c.post("/api/v1/api-keys", json={"name": "x"}, headers=kh).status_code == 403
     assert c.post("/api/v1/instruments", json={"kind": "theodolite", "serial": uniq("s")},
                   headers=kh).status_code == 403
-    # supervisors make keys for observers and themselves only
-    r = c.post("/api/v1/api-keys", json={"name": "x", "user_id": api.users["admin"]},
-               headers=api.h("supervisor"))
-    assert r.status_code == 403
+    # only admins make keys for someone else
+    for user in ("admin", "observer"):
+        r = c.post("/api/v1/api-keys", json={"name": "x", "user_id": api.users[user]},
+                   headers=api.h("supervisor"))
+        assert r.status_code == 403, user
     # revoked: 401 at once, the row stays
-    r = c.delete(f"/api/v1/api-keys/{created['id']}", headers=api.h("supervisor"))
+    r = c.delete(f"/api/v1/api-keys/{created['id']}", headers=api.h("admin"))
     assert r.status_code == 200 and r.json()["revoked_at"]
     assert c.get("/api/v1/auth/me", headers=kh).status_code == 401
     assert c.get("/api/v1/sessions", headers=kh).status_code == 401

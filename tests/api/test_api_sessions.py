@@ -262,8 +262,9 @@ def test_session_filters(api):
 
 def test_station_does_its_whole_job_with_a_key(api, night):
     """Station software with only a key: session, sightings (with a retry), reduction, submit."""
-    key = api.client.post("/api/v1/api-keys", json={"name": "station 7", "user_id": api.users["observer"]},
-                          headers=api.h("supervisor")).json()["key"]
+    key = api.client.post("/api/v1/api-keys", json={"name": "station 7", "user_id": api.users["observer"],
+                                                    "scope": "account"},
+                          headers=api.h("admin")).json()["key"]
     c, kh = api.client, {"X-API-Key": key}
     site = night.doc.get("site")
     sess = c.post(BASE, json={"method": "arc_length", "title": "station 7 night", "site": site,

@@ -10,7 +10,9 @@ offline: no CDN).
 
 from __future__ import annotations
 
+import html
 import importlib
+import json
 import logging
 import threading
 import time
@@ -19,8 +21,7 @@ from contextlib import asynccontextmanager
 from pathlib import Path
 
 from fastapi import FastAPI
-from fastapi.openapi.docs import get_swagger_ui_html
-from fastapi.responses import FileResponse, HTMLResponse, JSONResponse
+from fastapi.responses import FileResponse, HTMLResponse, JSONResponse, Response
 from fastapi.staticfiles import StaticFiles
 
 from .. import __version__
@@ -28,7 +29,10 @@ from ..config import Settings, get_settings
 from ..db.session import Database
 from . import errors
 from .body import BodyLimit
+from .headers import SecurityHeaders
+from .login import SignIn
 from .security import secret_key
+from .strict_json import harden_router
 
 #: router modules under starcal.api.routes, included in this order under their own prefixes
 ROUTERS = (
@@ -111,12 +115,40 @@ def _offline_docs(app: FastAPI) -> None:
 
     @app.get("/docs", include_in_schema=False)
     def docs() -> HTMLResponse:
-        return get_swagger_ui_html(
-            openapi_url=app.openapi_url, title=f"{app.title} API",
-            swagger_js_url="/vendor/swagger-ui/swagger-ui-bundle.js",
-            swagger_css_url="/vendor/swagger-ui/swagger-ui.css",
-            swagger_favicon_url="/vendor/swagger-ui/favicon-32x32.png",
-        )
+        return HTMLResponse(_DOCS_HTML.replace("{title}", html.escape(f"{app.title} API")))
+
+    @app.get("/docs/init.js", include_in_schema=False)
+    def docs_init() -> Response:  # a file, not an inline script: the page's CSP allows no inline
+        return Response(_DOCS_INIT.replace("{openapi_url}", json.dumps(app.openapi_url)),
+                        media_type="text/javascript")
+
+
+_DOCS_HTML = """<!doctype html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>{title}</title>
+<link rel="stylesheet" href="/vendor/swagger-ui/swagger-ui.css">
+<link rel="icon" href="/vendor/swagger-ui/favicon-32x32.png">
+</head>
+<body>
+<div id="swagger-ui"></div>
+<script src="/vendor/swagger-ui/swagger-ui-bundle.js"></script>
+<script src="/docs/init.js"></script>
+</body>
+</html>
+"""
+_DOCS_INIT = """window.ui = SwaggerUIBundle({
+  url: {openapi_url},
+  dom_id: "#swagger-ui",
+  layout: "BaseLayout",
+  deepLinking: true,
+  showExtensions: true,
+  showCommonExtensions: true,
+  validatorUrl: null,
+  presets: [SwaggerUIBundle.presets.apis, SwaggerUIBundle.SwaggerUIStandalonePreset],
+});
+"""
 
 
 log = logging.getLogger("starcal")
@@ -160,10 +192,13 @@ def create_app(settings: Settings | None = None, database: Database | None = Non
     app.state.settings = settings
     app.state.database = database or Database(settings.effective_database_url)
     app.state.secret_key = secret_key(settings)
+    app.state.sign_in = SignIn(settings)
     errors.install(app)
     app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes)
+    app.add_middleware(SecurityHeaders)
     for name in ROUTERS:
         module = importlib.import_module(f"{__package__}.routes.{name}")
+        harden_router(module.router)
         app.include_router(module.router)
 
     @app.get("/healthz", include_in_schema=False)

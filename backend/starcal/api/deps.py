@@ -35,6 +35,7 @@ from ..db.base import utcnow
 from ..db.security import hash_api_key, same_hash, split_api_key
 from ..db.session import Database
 from .errors import forbidden, unauthorized
+from .scopes import refusal
 from .security import read_token
 
 ROLE_RANK = {"observer": 1, "supervisor": 2, "admin": 3}
@@ -48,6 +49,8 @@ class Principal:
     username: str
     role: str
     api_key_id: int | None = None
+    #: a station key's scope (:mod:`starcal.api.scopes`); None for a signed-in person
+    scope: str | None = None
 
     def at_least(self, role: str) -> bool:
         return ROLE_RANK.get(self.role, 0) >= ROLE_RANK[role]
@@ -55,6 +58,11 @@ class Principal:
     @property
     def via_key(self) -> bool:
         return self.api_key_id is not None
+
+    @property
+    def own_work_only(self) -> bool:
+        """True for an ``ingest`` station key: it writes its own account's sessions only."""
+        return self.scope == "ingest"
 
 
 def get_settings(request: Request) -> Settings:
@@ -103,18 +111,21 @@ def current_principal(
             raise unauthorized("station key unknown or revoked: ask a supervisor for a new one")
         if not row.user.active:
             raise unauthorized("the account of this station key is disabled")
+        why = refusal(row.scope, request.method, request.url.path)
+        if why:
+            raise forbidden(why)
         now = utcnow()
         if row.last_used_at is None or now - row.last_used_at > timedelta(minutes=5):
             row.last_used_at = now
             db.commit()
-        who = Principal(row.user.id, row.user.username, row.user.role, row.id)
+        who = Principal(row.user.id, row.user.username, row.user.role, row.id, row.scope)
         _end_lookup(db)
         return who
     if token:
-        user_id = read_token(request.app.state.secret_key, token)
-        user = db.get(m.User, user_id) if user_id is not None else None
-        if user is None or not user.active:
-            raise unauthorized("token invalid or expired: sign in again")
+        claims = read_token(request.app.state.secret_key, token)
+        user = db.get(m.User, claims[0]) if claims is not None else None
+        if user is None or not user.active or user.token_generation != claims[1]:
+            raise unauthorized("token invalid, expired or signed out: sign in again")
         who = Principal(user.id, user.username, user.role)
         _end_lookup(db)
         return who

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from datetime import date, datetime
 from typing import Annotated, Any, Literal
 
@@ -10,7 +11,7 @@ from fastapi import Path, Query
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
-from ..exchange import EopIn, SiteIn
+from ..exchange import CalendarDate, EopIn, SiteIn, UtcInstant
 
 Role = Literal["observer", "supervisor", "admin"]
 Method = Literal["arc_length", "time_angle", "equal_altitude"]
@@ -85,7 +86,11 @@ def _first_problem(value: Any, path: str) -> tuple[str, str] | None:
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, str_strip_whitespace=True)
+    """Request bodies: unknown fields refused, strict types (``true`` and ``"12.3"`` are not
+    numbers), instants and dates as ISO 8601 text (:data:`UtcInstant`, :data:`CalendarDate`)."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, str_strip_whitespace=True,
+                              strict=True)
 
     @model_validator(mode="before")
     @classmethod
@@ -138,10 +143,21 @@ class UserPatch(Strict):
     active: bool | None = None
 
 
+class PasswordChange(Strict):
+    current_password: str = Field(min_length=1, max_length=200)
+    new_password: str = Field(min_length=8, max_length=200)
+
+
+KeyScope = Literal["ingest", "read", "account"]
+
+
 class ApiKeyCreate(Strict):
     name: str = Field(min_length=1, max_length=100, description="What the key is for (station name)")
     user_id: int | None = Field(default=None, ge=1, le=MAX_ID,
-                                description="Account the key acts as; default: you")
+                                description="Account the key acts as; default: you (admins only "
+                                "may name another account)")
+    scope: KeyScope = Field(default="ingest", description="ingest: plans, catalogs and sightings "
+                            "in its own sessions; read: read only; account: all the account may do")
 
 
 class ApiKeyOut(Out):
@@ -152,6 +168,7 @@ class ApiKeyOut(Out):
     created_at: datetime
     last_used_at: datetime | None
     revoked_at: datetime | None
+    scope: KeyScope
 
 
 class ApiKeyCreated(ApiKeyOut):
@@ -255,8 +272,8 @@ class CampaignCreate(Strict):
     observer_id: int | None = Field(default=None, ge=1, le=MAX_ID)
     instrument_id: int | None = Field(default=None, ge=1, le=MAX_ID)
     base_point_id: int | None = Field(default=None, ge=1, le=MAX_ID)
-    starts_on: date | None = None
-    ends_on: date | None = None
+    starts_on: CalendarDate | None = None
+    ends_on: CalendarDate | None = None
     notes: str = Field(default="", max_length=5000)
 
 
@@ -265,8 +282,8 @@ class CampaignPatch(Strict):
     observer_id: int | None = Field(default=None, ge=1, le=MAX_ID)
     instrument_id: int | None = Field(default=None, ge=1, le=MAX_ID)
     base_point_id: int | None = Field(default=None, ge=1, le=MAX_ID)
-    starts_on: date | None = None
-    ends_on: date | None = None
+    starts_on: CalendarDate | None = None
+    ends_on: CalendarDate | None = None
     notes: str | None = Field(default=None, max_length=5000)
 
 
@@ -319,10 +336,21 @@ class StarOut(Out):
     epoch_jd_tt: float
 
 
+_PLAIN_FILE_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
+
+
 class EopUploadIn(Strict):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, str_strip_whitespace=False)  # fixed width
     filename: str = Field(default="finals2000A.data", min_length=1, max_length=200)
     content: str = Field(min_length=1, description="IERS finals2000A or Bulletin A text")
+
+    @field_validator("filename")
+    @classmethod
+    def _plain_name(cls, value: str) -> str:
+        if not _PLAIN_FILE_NAME.fullmatch(value):
+            raise ValueError("give a plain file name such as finals2000A.data (letters, digits, "
+                             "'.', '_', '-'; no path, not starting with '.')")
+        return value
 
 
 class EopUploadOut(Out):
@@ -356,7 +384,7 @@ class _SessionFields(Strict):
     relative_humidity: float | None = Field(default=None, ge=0, le=1)
     wavelength_um: float | None = Field(default=None, ge=0.3, le=30)
     notes: str | None = Field(default=None, max_length=5000)
-    started_at: datetime | None = None
+    started_at: UtcInstant | None = None
 
     @field_validator("started_at")
     @classmethod

@@ -29,16 +29,23 @@ def secret_key(settings: Settings) -> str:
     return key
 
 
-def make_token(key: str, user_id: int, username: str, ttl_s: int) -> str:
+def make_token(key: str, user_id: int, username: str, ttl_s: int, generation: int = 0) -> str:
+    """A token for the user's current ``generation`` (``users.token_generation``): bumping
+    that number revokes every token minted before."""
     now = datetime.now(UTC)
-    claims = {"sub": str(user_id), "name": username, "iat": now, "exp": now + timedelta(seconds=ttl_s)}
+    claims = {"sub": str(user_id), "name": username, "gen": int(generation), "iat": now,
+              "exp": now + timedelta(seconds=ttl_s)}
     return jwt.encode(claims, key, algorithm=ALGORITHM)
 
 
-def read_token(key: str, token: str) -> int | None:
-    """The user id of a valid, unexpired token, else None."""
+def read_token(key: str, token: str) -> tuple[int, int] | None:
+    """(user id, token generation) of a valid, unexpired token, else None."""
     try:
-        claims = jwt.decode(token, key, algorithms=[ALGORITHM], options={"require": ["exp", "sub"]})
-        return int(claims["sub"])
-    except (jwt.PyJWTError, ValueError, KeyError):
+        claims = jwt.decode(token, key, algorithms=[ALGORITHM],
+                            options={"require": ["exp", "sub", "gen"]})
+        gen = claims["gen"]
+        if not isinstance(gen, int) or isinstance(gen, bool):
+            return None
+        return int(claims["sub"]), gen
+    except (jwt.PyJWTError, ValueError, KeyError, TypeError):
         return None

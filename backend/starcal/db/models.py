@@ -39,6 +39,7 @@ INSTRUMENT_KINDS = ("phototheodolite", "total_station", "theodolite", "telescope
 METHODS = ("arc_length", "time_angle", "equal_altitude")
 SESSION_STATUSES = ("draft", "submitted", "approved", "returned")
 CAMPAIGN_PHASES = ("pre", "post")
+API_KEY_SCOPES = ("ingest", "read", "account")
 
 
 def _in(column: str, values: tuple[str, ...]) -> str:
@@ -56,12 +57,15 @@ class User(Base):
     password_hash: Mapped[str] = mapped_column(String(255))  # argon2id
     active: Mapped[bool] = mapped_column(Boolean, default=True)
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utcnow)
+    #: bumped by logout, password change, role change, (de)activation: older tokens stop working
+    token_generation: Mapped[int] = mapped_column(Integer, default=0, server_default="0")
 
 
 class ApiKey(Base):
     """A station key: ``prefix`` is public, only the SHA-256 of the whole key is stored."""
 
     __tablename__ = "api_keys"
+    __table_args__ = (CheckConstraint(_in("scope", API_KEY_SCOPES), name="scope"),)
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     name: Mapped[str] = mapped_column(String(100))
@@ -72,6 +76,9 @@ class ApiKey(Base):
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utcnow)
     last_used_at: Mapped[datetime | None] = mapped_column(UTCDateTime)
     revoked_at: Mapped[datetime | None] = mapped_column(UTCDateTime)
+    #: what the key may do within its account's rights (starcal.api.scopes): ``ingest``,
+    #: ``read`` or ``account`` (keys made before scopes existed keep their account's rights)
+    scope: Mapped[str] = mapped_column(String(16), default="ingest", server_default="account")
 
     user: Mapped[User] = relationship(foreign_keys=[user_id], lazy="joined")
 

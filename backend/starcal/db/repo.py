@@ -95,10 +95,11 @@ def create_user(db: Session, actor: Any, username: str, password: str, role: str
     return user
 
 
-def create_api_key(db: Session, actor: Any, user: m.User, name: str) -> tuple[m.ApiKey, str]:
-    """A new station key acting as ``user``; returns (row, the key shown once)."""
+def create_api_key(db: Session, actor: Any, user: m.User, name: str,
+                   scope: str = "ingest") -> tuple[m.ApiKey, str]:
+    """A new station key acting as ``user`` with ``scope``; returns (row, the key shown once)."""
     key, prefix, digest = new_api_key()
-    row = m.ApiKey(name=name, prefix=prefix, key_hash=digest, user_id=user.id,
+    row = m.ApiKey(name=name, prefix=prefix, key_hash=digest, user_id=user.id, scope=scope,
                    created_by_id=getattr(actor, "user_id", None), created_at=utcnow())
     db.add(row)
     audit(db, actor, "create", row)

@@ -54,3 +54,16 @@ def split_api_key(key: str) -> str | None:
 
 def same_hash(a: str, b: str) -> bool:
     return hmac.compare_digest(a.encode(), b.encode())
+
+
+_DUMMY: dict[int, str] = {}
+
+
+def dummy_hash() -> str:
+    """A hash of a random secret with the current parameters: unknown users are verified
+    against it, so a sign-in takes as long whether or not the name exists."""
+    key = id(_HASHER)
+    if key not in _DUMMY:
+        _DUMMY.clear()
+        _DUMMY[key] = _HASHER.hash(secrets.token_urlsafe(24))
+    return _DUMMY[key]

@@ -4,19 +4,21 @@ from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Depends, Request
+from fastapi import APIRouter, Depends, Request, Response
 from fastapi.security import OAuth2PasswordRequestForm
 from sqlalchemy import select
 
+from ...db import accounts, repo
 from ...db import models as m
-from ...db import repo
-from ...db.security import hash_password, verify_password
+from ...db.security import verify_password
 from ..deps import Admin, AppSettings, CurrentUser, DbSession, Supervisor, commit
-from ..errors import ERROR_RESPONSES, ApiError, conflict, forbidden, not_found
+from ..errors import ERROR_RESPONSES, ApiError, ErrorBody, conflict, forbidden, not_found
+from ..login import Attempt
 from ..schemas import (
     ApiKeyCreate,
     ApiKeyCreated,
     ApiKeyOut,
+    PasswordChange,
     PathId,
     TokenOut,
     UserCreate,
@@ -28,22 +30,49 @@ from ..security import make_token
 router = APIRouter(prefix="/api/v1", tags=["accounts"], responses=ERROR_RESPONSES)
 
 
-@router.post("/auth/token", response_model=TokenOut)
-def token(request: Request, form: Annotated[OAuth2PasswordRequestForm, Depends()], db: DbSession,
-          settings: AppSettings) -> TokenOut:
-    """Sign in with username and password (form fields); answers a bearer token."""
-    user = repo.get_user_by_name(db, form.username)
-    if user is None or not user.active or not verify_password(user.password_hash, form.password):
-        raise ApiError(401, "wrong username or password", "password",
-                       headers={"WWW-Authenticate": "Bearer"})
+@router.post("/auth/token", response_model=TokenOut,
+             responses={429: {"model": ErrorBody, "description": "Too many failed sign-ins"}})
+async def token(request: Request, form: Annotated[OAuth2PasswordRequestForm, Depends()],
+                db: DbSession, settings: AppSettings) -> TokenOut:
+    """Sign in with username and password (form fields); answers a bearer token.
+
+    Repeated failures back off per username and per client (429 with Retry-After)."""
+    client = request.client.host if request.client else None
+    user = await request.app.state.sign_in.attempt(db, Attempt(form.username, form.password, client))
     key = request.app.state.secret_key
-    return TokenOut(access_token=make_token(key, user.id, user.username, settings.token_ttl_s),
+    return TokenOut(access_token=make_token(key, user.id, user.username, settings.token_ttl_s,
+                                            user.token_generation),
                     expires_in_s=settings.token_ttl_s)
+
+
+@router.post("/auth/logout", status_code=204)
+def logout(who: CurrentUser, db: DbSession) -> Response:
+    """End every bearer token of your account (on every device)."""
+    if who.via_key:
+        raise forbidden("a station key does not sign out: a supervisor revokes it")
+    accounts.sign_out(db, who, db.get(m.User, who.user_id))
+    commit(db)
+    return Response(status_code=204)
 
 
 @router.get("/auth/me", response_model=UserOut)
 def me(who: CurrentUser, db: DbSession) -> m.User:
     return db.get(m.User, who.user_id)
+
+
+@router.post("/auth/password", status_code=204)
+def change_password(body: PasswordChange, who: CurrentUser, db: DbSession) -> Response:
+    """Change your own password (the current one is required); every earlier token ends."""
+    if who.via_key:
+        raise forbidden("station keys cannot change passwords")
+    user = db.get(m.User, who.user_id)
+    if not verify_password(user.password_hash, body.current_password):
+        raise ApiError(422, "the current password is wrong", "current_password")
+    if body.new_password == body.current_password:
+        raise ApiError(422, "choose a password different from the current one", "new_password")
+    accounts.update_user(db, who, user, {"password": body.new_password})
+    commit(db)
+    return Response(status_code=204)
 
 
 @router.get("/users", response_model=list[UserOut])
@@ -70,9 +99,10 @@ def patch_user(user_id: PathId, body: UserPatch, who: Admin, db: DbSession) -> m
     if user is None:
         raise not_found("user", user_id)
     changes = body.model_dump(exclude_unset=True, exclude_none=True)
-    if "password" in changes:
-        changes["password_hash"] = hash_password(changes.pop("password"))
-    repo.update(db, who, user, changes)
+    try:
+        accounts.update_user(db, who, user, changes)
+    except accounts.LastAdminError as exc:
+        raise ApiError(409, exc.problems[0].message, exc.problems[0].field) from None
     commit(db)
     return user
 
@@ -93,9 +123,10 @@ def create_key(body: ApiKeyCreate, who: Supervisor, db: DbSession) -> ApiKeyCrea
     user = db.get(m.User, body.user_id or who.user_id)
     if user is None:
         raise not_found("user", body.user_id, "user_id")
-    if user.id != who.user_id and not who.at_least("admin") and user.role != "observer":
-        raise forbidden("supervisors may create keys for themselves and for observers only")
-    row, key = repo.create_api_key(db, who, user, body.name)
+    if user.id != who.user_id and not who.at_least("admin"):
+        raise forbidden("only an admin may create a key for another account; create it for "
+                        "yourself (leave out user_id) or ask an admin")
+    row, key = repo.create_api_key(db, who, user, body.name, body.scope)
     commit(db)
     return ApiKeyCreated(**ApiKeyOut.model_validate(row).model_dump(), key=key)
 

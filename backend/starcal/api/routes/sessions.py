@@ -67,8 +67,8 @@ def load(db: Session, session_id: int) -> m.ObservationSession:
 
 def ensure_writer(s: m.ObservationSession, who: Principal) -> None:
     """403 unless the caller owns the session or supervises; 409 once approved."""
-    if s.observer_id != who.user_id and not who.at_least("supervisor"):
-        raise forbidden("observers may change their own sessions only")
+    if s.observer_id != who.user_id and (not who.at_least("supervisor") or who.own_work_only):
+        raise forbidden("observers and ingest station keys may change their own sessions only")
     if s.status == "approved":
         raise conflict("the session is approved and cannot change; record corrections in a new "
                        "session or a new reduction version of an unapproved one", "status")
@@ -81,8 +81,8 @@ def ensure_writer(s: m.ObservationSession, who: Principal) -> None:
 def create_session(body: SessionCreate, who: CurrentUser, db: DbSession) -> SessionOut:
     values = body.model_dump(exclude_unset=True)
     observer_id = values.pop("observer_id", None) or who.user_id
-    if observer_id != who.user_id and not who.at_least("supervisor"):
-        raise forbidden("observers create sessions for themselves only")
+    if observer_id != who.user_id and (not who.at_least("supervisor") or who.own_work_only):
+        raise forbidden("observers and ingest station keys create sessions for themselves only")
     values["observer_id"] = observer_id
     check_references(db, values)
     if values.get("catalog_id") is None:

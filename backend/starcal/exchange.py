@@ -10,19 +10,63 @@ from __future__ import annotations
 
 import json
 import math
-from datetime import UTC, datetime
-from typing import Any, Literal
+import re
+from datetime import UTC, date, datetime
+from typing import Annotated, Any, Literal
 
-from pydantic import BaseModel, ConfigDict, Field, PrivateAttr, ValidationError, field_validator
+from pydantic import (
+    AfterValidator,
+    BaseModel,
+    BeforeValidator,
+    ConfigDict,
+    Field,
+    PrivateAttr,
+    Strict,
+    ValidationError,
+    field_validator,
+)
 
+from . import jsontext
 from .errors import InputError, Problem
 
 FORMAT = "starcal-observations/1"
 Method = Literal["arc_length", "time_angle", "equal_altitude"]
 
 
+#: instants and dates outside these years are typing errors, not observations
+MIN_YEAR, MAX_YEAR = 1900, 2100
+_NUMERIC = re.compile(r"\s*[-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?\s*")
+
+
+def _text_not_number(value: Any) -> Any:
+    """Instants and dates are ISO 8601 text: a number (or a numeric string, which pydantic
+    would read as Unix seconds) is refused."""
+    if isinstance(value, bool | int | float) or (isinstance(value, str) and _NUMERIC.fullmatch(value)):
+        raise ValueError("must be ISO 8601 text such as 2024-03-01T21:15:30Z (or 2024-03-01 for "
+                         "a date), not a number")
+    return value
+
+
+def _plausible_year(value: date) -> date:
+    if not MIN_YEAR <= value.year <= MAX_YEAR:
+        raise ValueError(f"the year {value.year} is outside {MIN_YEAR}..{MAX_YEAR}: check the date")
+    return value
+
+
+#: an instant as ISO 8601 text, year 1900..2100 (the time zone is checked by the model)
+UtcInstant = Annotated[datetime, Strict(False), BeforeValidator(_text_not_number),
+                       AfterValidator(_plausible_year)]
+#: a calendar date as ISO 8601 text, year 1900..2100
+CalendarDate = Annotated[date, Strict(False), BeforeValidator(_text_not_number),
+                         AfterValidator(_plausible_year)]
+
+
 class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, str_strip_whitespace=True)
+    """Strict types: ``true`` or ``"12.3"`` is not a number, ``5`` is not text; instants and
+    dates (:data:`UtcInstant`, :data:`CalendarDate`) are ISO 8601 text."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, str_strip_whitespace=True,
+                              strict=True)
 
 
 class SiteIn(_Strict):
@@ -42,7 +86,7 @@ class EopIn(_Strict):
 
 class SightingIn(_Strict):
     target: str = Field(min_length=1, max_length=64, description="HIP number or star name")
-    utc: datetime | None = Field(default=None, description="Instant of the reading, ISO 8601 UTC")
+    utc: UtcInstant | None = Field(default=None, description="Instant of the reading, ISO 8601 UTC")
     azimuth_deg: float = Field(ge=-360, le=720, description="Azimuth as read, north through east")
     elevation_deg: float = Field(ge=-90, le=90, description="Elevation as read (refracted)")
     temperature_c: float | None = Field(default=None, ge=-80, le=60)
@@ -112,13 +156,35 @@ def problems_from_validation(exc: ValidationError, prefix: str = "") -> list[Pro
     for err in exc.errors():
         loc = field_path(tuple(err.get("loc", ())))
         field = f"{prefix}.{loc}" if prefix and loc else (prefix or loc or None)
-        msg = err.get("msg", "invalid")
         if err.get("type") == "extra_forbidden":
             msg = "unknown field (check the spelling; see the exchange format in the README)"
         elif err.get("type") == "finite_number":
             msg = "must be a finite number (NaN and Infinity are not readings)"
+        else:
+            msg = type_message(err)
         out.append(Problem(field, msg))
     return out
+
+
+#: what strict types say when a value has the wrong JSON type
+TYPE_MESSAGES = {
+    "float_type": "must be a number (not text, true or false)",
+    "int_type": "must be a whole number (not text, true or false)",
+    "string_type": "must be text (in double quotes)",
+    "bool_type": "must be true or false",
+    "dict_type": "must be a JSON object",
+    "list_type": "must be a JSON list",
+    "model_type": "must be a JSON object",
+}
+
+
+def type_message(err: dict) -> str:
+    """A pydantic error's message in StarCal's words (types, value errors)."""
+    kind = err.get("type", "")
+    if kind in TYPE_MESSAGES:
+        return TYPE_MESSAGES[kind]
+    msg = str(err.get("msg", "invalid"))
+    return msg.removeprefix("Value error, ")
 
 
 def wants_skip_bad(data: Any) -> bool:
@@ -180,7 +246,7 @@ def loads(text: str | bytes, skip_bad: bool = False, options: dict | None = None
     that validation refuses them by field name (``sightings[3].elevation_deg``).
     """
     try:
-        data = json.loads(text, parse_constant=float)
+        data = jsontext.loads(text, parse_constant=float)
     except json.JSONDecodeError as exc:
         raise InputError(f"not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}",
                          None) from None

@@ -1,7 +1,8 @@
 """Raw JSON bodies read strictly (routes that validate with the exchange models themselves).
 
-NaN / Infinity literals are refused (they are not JSON); the size limit is enforced by
-:class:`BodyLimit` before any of this runs.
+NaN / Infinity literals are refused (they are not JSON), and so are duplicate keys and
+over-long integers (:mod:`starcal.jsontext`); the size limit is enforced by
+:class:`BodyLimit` before any of this runs (413, with or without Content-Length).
 """
 
 from __future__ import annotations
@@ -11,7 +12,9 @@ import re
 from typing import Any
 
 from fastapi import Request
+from starlette.exceptions import HTTPException as StarletteHTTPException
 
+from .. import jsontext
 from .errors import ApiError
 from .schemas import text_problem
 
@@ -31,7 +34,7 @@ async def read_json(request: Request) -> Any:
     if not raw.strip():
         raise ApiError(422, "the request body is empty: send a JSON document", None)
     try:
-        data = json.loads(raw, parse_constant=_no_constants)
+        data = jsontext.loads(raw, parse_constant=_no_constants)
     except _Constant as exc:
         hit = _CONSTANT.search(raw)
         field = hit.group(1).decode("utf-8", "replace") if hit else None
@@ -50,8 +53,18 @@ async def read_json(request: Request) -> Any:
     return data
 
 
+class BodyTooLarge(StarletteHTTPException):
+    """Raised while the body is received, so whoever reads it (FastAPI's body parser, a
+    route's own reader) answers 413 through the app's error handler."""
+
+    def __init__(self, max_bytes: int):
+        super().__init__(413, f"the body is larger than {max_bytes} bytes: send fewer "
+                              "sightings per request")
+
+
 class BodyLimit:
-    """ASGI middleware: bodies over ``max_bytes`` get 413 (Content-Length or counted)."""
+    """ASGI middleware: bodies over ``max_bytes`` get 413 (Content-Length or counted, so a
+    chunked body without Content-Length is cut off too)."""
 
     def __init__(self, app, max_bytes: int):
         self.app = app
@@ -71,16 +84,13 @@ class BodyLimit:
         seen = 0
         limit = self.max_bytes
 
-        class _TooLarge(Exception):
-            pass
-
         async def counted():
             nonlocal seen
             message = await receive()
             if message["type"] == "http.request":
                 seen += len(message.get("body", b""))
                 if seen > limit:
-                    raise _TooLarge
+                    raise BodyTooLarge(limit)
             return message
 
         started = False
@@ -93,13 +103,13 @@ class BodyLimit:
 
         try:
             await self.app(scope, counted, tracking_send)
-        except _TooLarge:
+        except BodyTooLarge:
             if not started:
                 await self._reject(send)
 
     async def _reject(self, send) -> None:
-        body = json.dumps({"detail": [{"field": None, "message": (
-            f"the body is larger than {self.max_bytes} bytes: send fewer sightings per request")}]}).encode()
+        body = json.dumps({"detail": [{"field": None, "message": BodyTooLarge(self.max_bytes).detail}]}
+                          ).encode()
         await send({"type": "http.response.start", "status": 413,
                     "headers": [(b"content-type", b"application/json"),
                                 (b"content-length", str(len(body)).encode())]})

@@ -17,7 +17,7 @@ from sqlalchemy.exc import DataError, IntegrityError, OperationalError, Statemen
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from ..errors import InputError, Problem
-from ..exchange import field_path
+from ..exchange import field_path, type_message
 
 log = logging.getLogger("starcal.api")
 
@@ -92,7 +92,7 @@ def _message(err: dict) -> str:
         return "must be a finite number (NaN and Infinity are not accepted)"
     if kind == "missing":
         return "required"
-    return str(err.get("msg", "invalid"))
+    return type_message(err)
 
 
 def _json(status: int, problems: list[Problem], headers: dict | None = None) -> JSONResponse:
@@ -119,7 +119,8 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(_request: Request, exc: StarletteHTTPException) -> JSONResponse:
-        return _json(exc.status_code, [Problem(None, str(exc.detail))], getattr(exc, "headers", None))
+        return _json(exc.status_code, [Problem(getattr(exc, "field", None), str(exc.detail))],
+                     getattr(exc, "headers", None))
 
     @app.exception_handler(IntegrityError)
     async def _integrity(_request: Request, exc: IntegrityError) -> JSONResponse:

@@ -10,6 +10,7 @@ carry ``?options=-csearch_path%3D<schema>``
 
 from __future__ import annotations
 
+import os
 import sqlite3
 import threading
 from collections.abc import Iterator
@@ -61,6 +62,17 @@ class _QueuedConnection(sqlite3.Connection):
             self._release()
 
 
+def _create_private(path: Path) -> None:
+    """Create the SQLite file readable by its owner only (0600; SQLite gives its -wal and
+    -shm files the same mode). An existing file is left as it is."""
+    path.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o600)
+    except FileExistsError:
+        return
+    os.close(fd)
+
+
 def is_sqlite(url: str) -> bool:
     return make_url(url).get_backend_name() == "sqlite"
 
@@ -70,7 +82,7 @@ def make_engine(url: str, *, pool_size: int = 10) -> Engine:
     u = make_url(url)
     if u.get_backend_name() == "sqlite":
         if u.database and u.database != ":memory:":
-            Path(u.database).parent.mkdir(parents=True, exist_ok=True)
+            _create_private(Path(u.database))
         lock = _write_lock(str(Path(u.database).resolve()) if u.database else ":memory:")
         engine = create_engine(u, connect_args={"check_same_thread": False, "timeout": 30,
                                                 "factory": _QueuedConnection})

@@ -9,6 +9,8 @@
   numbers of its newest reduction, with the history filters.
 
 CSV is RFC 4180 (``csv`` module, CRLF), UTF-8 with a BOM so spreadsheet programs read 中文.
+Text cells that a spreadsheet would run as a formula (starting with = + - @ tab or CR) get a
+leading ``'`` (OWASP CSV injection); numbers are written as numbers.
 """
 
 from __future__ import annotations
@@ -48,7 +50,18 @@ HISTORY_COLUMNS = ("session_id", "at", "method", "status", "observer_id", "obser
                    "instrument", "site_id", "site", "grade", "reduction_version", *history._REPORT_NUMBERS)
 
 
+#: a text cell starting with one of these is a formula to a spreadsheet (OWASP CSV injection)
+_FORMULA_START = ("=", "+", "-", "@", "\t", "\r")
+
+
+def neutral(text: str) -> str:
+    """Text a spreadsheet shows as text: a leading formula character gets a ``'`` before it."""
+    return "'" + text if text.startswith(_FORMULA_START) else text
+
+
 def _cell(v) -> str:
+    if isinstance(v, str):
+        return neutral(v)
     if v is None:
         return ""
     if isinstance(v, bool):
@@ -69,7 +82,7 @@ def to_csv(columns: list[str] | tuple[str, ...], rows: list[dict] | list[tuple])
         if isinstance(r, dict):
             w.writerow([_cell(r.get(c)) for c in columns])
         else:  # history tuples hold only numbers, strings and None (written as "")
-            w.writerow(r)
+            w.writerow([neutral(v) if isinstance(v, str) else v for v in r])
     return buf.getvalue()
 
 

@@ -14,7 +14,7 @@ import sys
 from ..errors import InputError
 
 #: command modules (starcal.cli.<name>), each defining ``register(subparsers)``
-COMMANDS = ("serve", "observe", "eop", "catalog", "reduce", "pointing", "personal_equation")
+COMMANDS = ("serve", "observe", "eop", "catalog", "reduce", "pointing", "personal_equation", "user")
 
 
 class _Parser(argparse.ArgumentParser):

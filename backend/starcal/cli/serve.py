@@ -51,8 +51,9 @@ def run(args: argparse.Namespace) -> int:
     port = args.port or settings.port
     url_db = database.engine.url.render_as_string(hide_password=True)
     print(f"starcal: serving http://{host}:{port}/ (API docs at /docs) on {url_db}", flush=True)
-    common = {"host": host, "port": port, "log_level": "info", "proxy_headers": True,
-              "forwarded_allow_ips": "*"}
+    trusted = settings.forwarded_allow_ips.strip()
+    common = {"host": host, "port": port, "log_level": "info", "proxy_headers": bool(trusted),
+              "forwarded_allow_ips": trusted or None}
     if args.workers > 1:  # each worker builds the app from the same environment
         uvicorn.run("starcal.api.app:create_app", factory=True, workers=args.workers, **common)
     else:

@@ -23,13 +23,33 @@ from starlette.concurrency import run_in_threadpool
 
 from ..config import Settings
 from ..db import accounts, repo
-from ..db import models as m
 from ..db.security import dummy_hash, verify_password
 from .errors import ApiError
 from .throttle import Throttle
 
 
-def check_password(user: m.User | None, password: str) -> bool:
+@dataclass(frozen=True)
+class Account:
+    """What a sign-in needs of a user row, read before the transaction ends."""
+
+    id: int
+    username: str
+    active: bool
+    password_hash: str
+    token_generation: int
+
+
+def lookup(db: Session, username: str) -> Account | None:
+    """The account named ``username``; the transaction ends before the slow password check,
+    so a waiting sign-in holds no connection (PostgreSQL pool) and no writer lock (SQLite)."""
+    user = repo.get_user_by_name(db, username)
+    found = None if user is None else Account(user.id, user.username, bool(user.active),
+                                              user.password_hash, user.token_generation or 0)
+    db.rollback()
+    return found
+
+
+def check_password(user: Account | None, password: str) -> bool:
     """True for an active user with this password; the same argon2 work either way."""
     if user is None or not user.active:
         verify_password(dummy_hash(), password)
@@ -63,7 +83,7 @@ class SignIn:
         self._pending = 0
         self._lock = threading.Lock()
 
-    async def attempt(self, db: Session, attempt: Attempt) -> m.User:
+    async def attempt(self, db: Session, attempt: Attempt) -> Account:
         """The signed-in user, or :class:`ApiError` 401 (wrong) / 429 (throttled, busy)."""
         wait = self.throttle.retry_after(attempt.keys())
         if wait > 0:
@@ -77,7 +97,7 @@ class SignIn:
             raise ApiError(429, "too many sign-ins at once: try again in a few seconds",
                            "username", headers={"Retry-After": "2"})
         try:
-            user = await run_in_threadpool(repo.get_user_by_name, db, attempt.username)
+            user = await run_in_threadpool(lookup, db, attempt.username)
             ok = await asyncio.get_running_loop().run_in_executor(
                 self.executor, check_password, user, attempt.password)
         finally:
@@ -94,8 +114,9 @@ class SignIn:
         return user
 
 
-def _audit(db: Session, user: m.User | None, attempt: Attempt, ok: bool) -> None:
+def _audit(db: Session, user: Account | None, attempt: Attempt, ok: bool) -> None:
     reason = "" if ok else ("unknown user" if user is None else
                             "account disabled" if not user.active else "wrong password")
-    accounts.audit_sign_in(db, user, attempt.username, ok, attempt.client, reason)
+    accounts.audit_sign_in(db, user.id if user else None, user.username if user else attempt.username,
+                           ok, attempt.client, reason)
     db.commit()

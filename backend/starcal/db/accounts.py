@@ -73,14 +73,13 @@ def sign_out(db: Session, actor: Any, user: m.User) -> None:
     audit(db, actor, "logout", user, before)
 
 
-def audit_sign_in(db: Session, user: m.User | None, username: str, ok: bool, client: str | None,
+def audit_sign_in(db: Session, user_id: int | None, username: str, ok: bool, client: str | None,
                   reason: str = "") -> m.AuditEntry:
-    """One audit row per sign-in attempt (success or failure), with the client address."""
+    """One audit row per sign-in attempt (success or failure), with the client address;
+    ``user_id`` is None for a name no account has."""
     entry = m.AuditEntry(
-        at=utcnow(), user_id=user.id if user is not None else None,
-        username=(user.username if user is not None else username)[:64], api_key_id=None,
-        action="login" if ok else "login_failed", entity="users",
-        entity_id=user.id if user is not None else None, before=None,
+        at=utcnow(), user_id=user_id, username=username[:64], api_key_id=None,
+        action="login" if ok else "login_failed", entity="users", entity_id=user_id, before=None,
         after={"username": username[:200], "client": client, **({"reason": reason} if reason else {})},
     )
     db.add(entry)

@@ -1,0 +1,104 @@
+"""A flood of sign-ins does not stall the server: password checks run on their own bounded
+threads, off the event loop and the shared thread pool (a real uvicorn server, one event
+loop, SQLite and PostgreSQL)."""
+
+from __future__ import annotations
+
+import socket
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+
+import httpx
+import uvicorn
+from starcal.api import login
+
+FLOOD = 48  # more than the shared thread pool's 40 threads
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _wait_for(condition, what: str, limit_s: float = 60.0) -> None:
+    """Poll until ``condition()`` (a hang guard, not a timing assertion)."""
+    deadline = time.monotonic() + limit_s
+    while not condition():
+        assert time.monotonic() < deadline, f"gave up waiting for {what}"
+        time.sleep(0.02)
+
+
+def test_health_answers_while_sign_ins_are_stuck(api, monkeypatch):
+    release = threading.Event()
+    lock = threading.Lock()
+    running = {"now": 0, "max": 0}
+
+    def stuck_check(user, password):  # stands in for an argon2 check that takes forever
+        with lock:
+            running["now"] += 1
+            running["max"] = max(running["max"], running["now"])
+        release.wait(120)
+        with lock:
+            running["now"] -= 1
+        return False
+
+    monkeypatch.setattr(login, "check_password", stuck_check)
+    kept = api.app.state.sign_in
+    api.app.state.sign_in = login.SignIn(api.settings)
+    port = _free_port()
+    server = uvicorn.Server(uvicorn.Config(api.app, host="127.0.0.1", port=port, log_level="warning",
+                                           lifespan="off"))
+    thread = threading.Thread(target=server.run, daemon=True)
+    thread.start()
+    base = f"http://127.0.0.1:{port}"
+    try:
+        _wait_for(lambda: server.started, "the server to start")
+        with ThreadPoolExecutor(FLOOD) as pool:
+            logins = [pool.submit(httpx.post, f"{base}/api/v1/auth/token", timeout=180,
+                                  data={"username": f"flood-{i}", "password": "wrong-password"})
+                      for i in range(FLOOD)]
+            _wait_for(lambda: api.app.state.sign_in._pending == FLOOD, "every sign-in to be waiting")
+            health = httpx.get(f"{base}/api/v1/health", timeout=60)
+            me = httpx.get(f"{base}/api/v1/auth/me", headers=api.h("observer"), timeout=60)
+            assert health.status_code == 200 and me.status_code == 200
+            assert running["max"] == api.settings.login_concurrency  # the rest wait, holding no thread
+            release.set()
+            assert [f.result().status_code for f in logins] == [401] * FLOOD
+    finally:
+        release.set()
+        server.should_exit = True
+        thread.join(30)
+        api.app.state.sign_in = kept
+
+
+def test_too_many_waiting_sign_ins_are_refused(api, monkeypatch):
+    """Past ``login_queue_max`` waiting sign-ins the answer is 429 at once (no queue growth)."""
+    import asyncio
+
+    from starcal.config import Settings
+
+    release = threading.Event()
+    monkeypatch.setattr(login, "check_password", lambda user, password: release.wait(120) and False)
+    sign_in = login.SignIn(Settings(login_queue_max=2, login_concurrency=1))
+
+    async def attempt(i: int):
+        try:
+            await sign_in.attempt(None, login.Attempt(f"q-{i}", "pw", "10.0.0.1"))
+        except login.ApiError as exc:
+            return exc.status
+        return 200
+
+    async def main():
+        monkeypatch.setattr(login, "lookup", lambda db, name: None)
+        monkeypatch.setattr(login, "_audit", lambda *args: None)
+        tasks = [asyncio.create_task(attempt(i)) for i in range(2)]
+        while sign_in._pending < 2:
+            await asyncio.sleep(0.01)
+        third = await attempt(3)
+        release.set()
+        return third, await asyncio.gather(*tasks)
+
+    third, first_two = asyncio.run(main())
+    assert third == 429 and first_two == [401, 401]

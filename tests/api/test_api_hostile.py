@@ -212,3 +212,13 @@ def test_docs_page_loads_its_script_from_a_file(api):
     assert init.status_code == 200 and "SwaggerUIBundle" in init.text and '"/openapi.json"' in init.text
     assert init.headers["content-type"].startswith("text/javascript")
     assert api.client.get("/vendor/swagger-ui/swagger-ui-bundle.js").status_code == 200
+
+
+def test_forwarded_headers_are_trusted_only_from_configured_proxies():
+    from starcal.cli.serve import proxy_options
+    from starcal.config import Settings
+
+    assert Settings().forwarded_allow_ips == ""
+    assert proxy_options(Settings()) == {"proxy_headers": False}
+    assert proxy_options(Settings(forwarded_allow_ips="10.0.0.5, 10.0.0.6")) == {
+        "proxy_headers": True, "forwarded_allow_ips": "10.0.0.5, 10.0.0.6"}

@@ -21,6 +21,15 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
+def proxy_options(settings) -> dict:
+    """uvicorn's proxy options: X-Forwarded-* are read only from the proxies named in
+    STARCAL_FORWARDED_ALLOW_IPS (default none: the client address is the peer's)."""
+    trusted = settings.forwarded_allow_ips.strip()
+    if not trusted:
+        return {"proxy_headers": False}
+    return {"proxy_headers": True, "forwarded_allow_ips": trusted}
+
+
 def run(args: argparse.Namespace) -> int:
     from ..config import get_settings
     from ..db.bootstrap import bootstrap
@@ -51,9 +60,7 @@ def run(args: argparse.Namespace) -> int:
     port = args.port or settings.port
     url_db = database.engine.url.render_as_string(hide_password=True)
     print(f"starcal: serving http://{host}:{port}/ (API docs at /docs) on {url_db}", flush=True)
-    trusted = settings.forwarded_allow_ips.strip()
-    common = {"host": host, "port": port, "log_level": "info", "proxy_headers": bool(trusted),
-              "forwarded_allow_ips": trusted or None}
+    common = {"host": host, "port": port, "log_level": "info", **proxy_options(settings)}
     if args.workers > 1:  # each worker builds the app from the same environment
         uvicorn.run("starcal.api.app:create_app", factory=True, workers=args.workers, **common)
     else:

@@ -89,17 +89,21 @@ def browser():
 def new_context(browser, server_url):
     """Factory of browser contexts on the server (closed after the test)."""
     made = []
+    refused: list[str] = []  # the app's pages run under its Content-Security-Policy
 
     def make(viewport: dict | None = None, locale: str = "en-US", **kw):
         ctx = browser.new_context(base_url=server_url, viewport=viewport or PORTRAIT, locale=locale,
                                   service_workers="allow", **kw)
         ctx.set_default_timeout(20_000)
+        ctx.on("console", lambda msg: refused.append(msg.text)
+               if "Content Security Policy" in msg.text else None)
         made.append(ctx)
         return ctx
 
     yield make
     for ctx in made:
         ctx.close()
+    assert refused == [], f"the pages broke their Content-Security-Policy: {refused}"
 
 
 @pytest.fixture

@@ -99,3 +99,22 @@ class Server:
 
     def log(self) -> str:
         return self.log_path.read_text(errors="replace")[-4000:] if self.log_path else ""
+
+
+def wait_js(page, expression: str, timeout: float = 20_000) -> None:
+    """Wait until the JavaScript ``expression`` is truthy in ``page`` (a hang guard of
+    ``timeout`` ms). Unlike ``page.wait_for_function`` it compiles nothing in the page, so
+    it works under the app's Content-Security-Policy (no eval): each poll is one
+    ``page.evaluate``, which the DevTools protocol runs outside the policy."""
+    from playwright.sync_api import Error
+
+    deadline = time.monotonic() + timeout / 1000
+    while True:
+        try:
+            if page.evaluate(expression):
+                return
+        except Error as exc:  # a navigation replaced the page's context: look again
+            if "context was destroyed" not in str(exc) and "navigat" not in str(exc):
+                raise
+        assert time.monotonic() < deadline, f"timed out waiting for {expression}"
+        time.sleep(0.05)

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 from astropy.time import Time
-from e2e_support import ADMIN_PASSWORD
+from e2e_support import ADMIN_PASSWORD, wait_js
 from starcal.astro import Meteo, Site, observed_places
 from starcal.astro.stars import resolve_targets
 
@@ -86,7 +86,7 @@ def open_observe(page) -> None:
     """Switch to the Observe view and wait until it has rendered from the outbox (asynchronous)."""
     before = int(page.evaluate("Number(document.querySelector('#view-observe').dataset.renders || 0)"))
     page.click("#tabs button[data-view=observe]")
-    page.wait_for_function(f"Number(document.querySelector('#view-observe').dataset.renders || 0) > {before}")
+    wait_js(page, f"Number(document.querySelector('#view-observe').dataset.renders || 0) > {before}")
 
 
 def compute_plan(page, **fields) -> dict:
@@ -113,7 +113,7 @@ def enter_sighting(page, instrument: Instrument, target: str | None = None, as_d
         page.fill("#obs-target", target)
         page.dispatch_event("#obs-target", "change")
     else:  # the app offers the next target once its (asynchronous) refresh has run
-        page.wait_for_function("document.querySelector('#obs-target').value.trim() !== ''")
+        wait_js(page, "document.querySelector('#obs-target').value.trim() !== ''")
     target = page.input_value("#obs-target")
     page.click("#mark")
     utc = page.get_attribute("#marked-utc", "data-utc")
@@ -124,7 +124,7 @@ def enter_sighting(page, instrument: Instrument, target: str | None = None, as_d
     page.click(f"#face-{face}")
     before = saves(page)
     page.click("#save-sighting")
-    page.wait_for_function(f"Number(document.body.dataset.saves || 0) > {before}")
+    wait_js(page, f"Number(document.body.dataset.saves || 0) > {before}")
     return {"target": target, "utc": utc, "azimuth_deg": dms_to_deg(az_text) if as_dms else float(az_text),
             "elevation_deg": dms_to_deg(el_text) if as_dms else float(el_text), "face": face}
 

@@ -6,6 +6,7 @@ import time
 from datetime import datetime
 
 import pytest
+from e2e_support import wait_js
 from field_ui import login, open_observe
 
 pytestmark = pytest.mark.browser
@@ -27,7 +28,7 @@ def test_mark_takes_the_server_corrected_instant_on_a_skewed_tablet(new_context)
     ctx.add_init_script(SKEWED_CLOCK)
     page = ctx.new_page()
     login(page)
-    page.wait_for_function("JSON.parse(localStorage.getItem('starcal.clock') || 'null') !== null")
+    wait_js(page, "JSON.parse(localStorage.getItem('starcal.clock') || 'null') !== null")
     state = page.evaluate("JSON.parse(localStorage.getItem('starcal.clock'))")
     assert abs(state["offset_ms"] + SKEW_MS) < 250, state  # measured against GET /api/v1/time
     page.evaluate("localStorage.setItem('starcal.field', JSON.stringify({session: {key: 'k', id: 0, "

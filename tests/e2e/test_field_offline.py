@@ -4,6 +4,7 @@ then are stored exactly once each; an out-of-window pair is flagged at once."""
 from __future__ import annotations
 
 import pytest
+from e2e_support import wait_js
 from field_ui import Instrument, compute_plan, enter_sighting, login, open_observe, start_session
 from playwright.sync_api import expect
 
@@ -37,7 +38,7 @@ def test_offline_reload_and_restart_store_each_sighting_once(new_context, server
     login(page)
     session_id = start_session(page, "arc_length")
     plan = compute_plan(page)
-    page.wait_for_function("navigator.serviceWorker && navigator.serviceWorker.controller !== null")
+    wait_js(page, "navigator.serviceWorker && navigator.serviceWorker.controller !== null")
     open_observe(page)
     instrument = Instrument(seed=11)
 

@@ -7,6 +7,7 @@ from __future__ import annotations
 import re
 
 import pytest
+from e2e_support import wait_js
 from field_ui import Instrument, compute_plan, enter_sighting, login, open_observe, start_session, unsynced
 from playwright.sync_api import expect
 
@@ -28,7 +29,7 @@ def test_provisional_residuals_offline_then_replaced_by_the_servers(new_context,
     start_session(page, "arc_length")
     plan = compute_plan(page)
     assert plan["ephemeris"]["targets"][0]["target"] == "Polaris"
-    page.wait_for_function("navigator.serviceWorker && navigator.serviceWorker.controller !== null")
+    wait_js(page, "navigator.serviceWorker && navigator.serviceWorker.controller !== null")
     open_observe(page)
     instrument = Instrument(ia_arcsec=40.0, ie_arcsec=12.0, noise_arcsec=1.0, seed=5)
 
@@ -48,8 +49,8 @@ def test_provisional_residuals_offline_then_replaced_by_the_servers(new_context,
 
     enter_sighting(page, instrument)  # Polaris again: brackets star 1, as the server does
     enter_sighting(page, instrument)  # star 2
-    page.wait_for_function(
-        "document.querySelectorAll('#pairs-table .residual.provisional[data-provisional]').length === 2")
+    wait_js(page, "document.querySelectorAll("
+                  "'#pairs-table .residual.provisional[data-provisional]').length === 2")
     offline = page.evaluate(PROVISIONAL)
     assert [r["pairing"] for r in offline] == ["bracketed", "preceding"]
     assert all(r["provisional"] and r["value"] is None for r in offline)
@@ -61,7 +62,7 @@ def test_provisional_residuals_offline_then_replaced_by_the_servers(new_context,
 
     # back online: the server's values replace the provisional ones
     ctx.set_offline(False)
-    page.wait_for_function("document.querySelectorAll('#pairs-table .residual[data-value]').length === 2",
+    wait_js(page, "document.querySelectorAll('#pairs-table .residual[data-value]').length === 2",
                            timeout=30_000)
     online = page.evaluate(PROVISIONAL)
     assert not any(r["provisional"] or r["p"] is not None for r in online)

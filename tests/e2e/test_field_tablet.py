@@ -4,7 +4,7 @@ touch targets and night mode (screenshots under test-output/), server 4xx next t
 from __future__ import annotations
 
 import pytest
-from e2e_support import LANDSCAPE, PORTRAIT
+from e2e_support import LANDSCAPE, PORTRAIT, wait_js
 from field_ui import Instrument, compute_plan, enter_sighting, login, open_observe, start_session, unsynced
 
 pytestmark = pytest.mark.browser
@@ -105,7 +105,7 @@ def test_site_from_geolocation_meteo_edits_and_4xx_next_to_their_field(new_conte
     login(page)
     # the site comes from the tablet's position (shown in DMS), and stays editable
     page.click("#setup-locate")
-    page.wait_for_function("document.querySelector('#setup-lat').value !== ''")
+    wait_js(page, "document.querySelector('#setup-lat').value !== ''")
     assert page.input_value("#setup-lat") == "43°49′30.0″"
     assert page.input_value("#setup-lon") == "125°18′45.0″"
     assert page.is_checked("#setup-approx")

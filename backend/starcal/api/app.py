@@ -4,7 +4,7 @@ Routers live in :mod:`starcal.api.routes`, one module per resource, each exposin
 ``router``; :data:`ROUTERS` lists them in order (add your module's name there). The
 static frontend (repository ``frontend/`` or ``settings.frontend_dir``) is mounted at
 ``/`` after the API, plotly.js from the plotly package at ``/vendor/plotly.min.js`` and
-Swagger UI from the swagger-ui-bundle package under ``/vendor/swagger-ui`` (sites are
+Swagger UI from the swagger-ui-bundle-v2 package under ``/vendor/swagger-ui`` (sites are
 offline: no CDN).
 """
 
@@ -106,7 +106,7 @@ def _document_schemas(app: FastAPI) -> None:
 
 
 def _offline_docs(app: FastAPI) -> None:
-    """Swagger UI at /docs with its assets from the ``swagger-ui-bundle`` package (FastAPI's
+    """Swagger UI at /docs with its assets from the ``swagger-ui-bundle-v2`` package (FastAPI's
     default page loads them from a CDN, which an observing site cannot reach)."""
     import swagger_ui_bundle
 

@@ -35,7 +35,13 @@ def _site(db: Session, site_id: int | None) -> dict | None:
 
 def _base_point(db: Session, base_point_id: int | None) -> dict | None:
     row = db.get(m.BasePoint, base_point_id) if base_point_id is not None else None
-    return None if row is None else {k: getattr(row, k) for k in _BASE_POINT_FIELDS}
+    if row is None:
+        return None
+    out = {k: getattr(row, k) for k in _BASE_POINT_FIELDS}
+    if row.deflection_xi_arcsec is not None:  # a geodetic base point (absent: astronomical, as before)
+        out["deflection_xi_arcsec"] = row.deflection_xi_arcsec
+        out["deflection_eta_arcsec"] = row.deflection_eta_arcsec
+    return out
 
 
 def capture_context(db: Session, s: m.ObservationSession, changes: dict[str, Any] | None = None) -> dict:

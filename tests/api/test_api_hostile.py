@@ -177,7 +177,7 @@ def test_pages_have_no_inline_script():
     """Every page's scripts are files (the policy allows no inline script or handler)."""
     from html.parser import HTMLParser
 
-    from starcal.api.app import REPO
+    from starcal import resources
 
     class Scan(HTMLParser):
         def __init__(self):
@@ -197,7 +197,8 @@ def test_pages_have_no_inline_script():
         def handle_endtag(self, tag):
             self.in_script = False
 
-    pages = sorted((REPO / "frontend").glob("*.html")) + sorted((REPO / "frontend" / "review").glob("*.html"))
+    front = resources.frontend_dir()
+    pages = sorted(front.glob("*.html")) + sorted((front / "review").glob("*.html"))
     assert len(pages) >= 4
     for page in pages:
         scan = Scan()

@@ -3,6 +3,7 @@
 Used by tests/api/test_history*.py (answers checked against ``History.truth``) and
 bench/history.py (latency). Reports have the shapes and sizes of the real reductions:
 arc-length pairs, time-angle sightings, equal-altitude groups with stars and checks.
+Instruments 3 and 11 carry arc-length and time-angle limits (:data:`LIMITS`).
 """
 
 from __future__ import annotations
@@ -18,6 +19,12 @@ from starcal.db import models as m
 START = datetime(2016, 1, 1, 20, 0, tzinfo=UTC)
 END = datetime(2025, 12, 31, 20, 0, tzinfo=UTC)
 SPAN_DAYS = (END - START).days
+#: the specification of two instruments (the others have none)
+LIMITS = {3: {"arc_pointing_error_max_arcsec": 2.5, "arc_sigma_max_arcsec": 1.2,
+              "ta_daz_cos_el_rms_max_arcsec": 2.2, "ta_del_rms_max_arcsec": 2.9},
+          11: {"arc_pointing_error_max_arcsec": 6.0, "arc_sigma_max_arcsec": 1.1}}
+_NO_LIMITS = dict.fromkeys(("arc_pointing_error_max_arcsec", "arc_sigma_max_arcsec",
+                            "ta_daz_cos_el_rms_max_arcsec", "ta_del_rms_max_arcsec"))
 
 
 @dataclass
@@ -88,7 +95,8 @@ def build(engine: Engine, n_sessions: int = 5000, seed: int = 20261214) -> Histo
                                     "created_at": START} for i in range(n_obs)])
         c.execute(insert(m.Instrument), [{"id": i + 1, "kind": "theodolite", "model": "T3000",
                                           "serial": f"SN-{i + 1:04d}", "owner": "", "notes": "",
-                                          "created_at": START} for i in range(n_ins)])
+                                          "created_at": START, **_NO_LIMITS, **LIMITS.get(i + 1, {})}
+                                         for i in range(n_ins)])
         c.execute(insert(m.Site), [{"id": i + 1, "name": f"Site {i + 1}", "latitude_deg": 30 + i,
                                     "longitude_deg": 100 + i, "height_m": 50.0, "approximate": False,
                                     "notes": "", "created_at": START} for i in range(n_sites)])
@@ -156,8 +164,11 @@ def build(engine: Engine, n_sessions: int = 5000, seed: int = 20261214) -> Histo
         else:
             rep = _ta_report(rng, rng.gauss(1.0, 0.8), rng.gauss(-2.0, 0.8), rng.randint(10, 30))
             add("time_angle", at, ins, obs, site, rep, status,
-                {k: rep[k] for k in ("mean_daz_cos_el_arcsec", "mean_del_arcsec", "sigma_daz_cos_el_arcsec",
-                                     "sigma_del_arcsec", "n")}, versions=versions)
+                {**{k: rep[k] for k in ("mean_daz_cos_el_arcsec", "mean_del_arcsec", "sigma_daz_cos_el_arcsec",
+                                        "sigma_del_arcsec", "n")},
+                 # RMS about zero of the sightings' residuals, straight from the rows
+                 **{f"rms_{k}": (sum(r[k] ** 2 for r in rep["sightings"]) / rep["n"]) ** 0.5
+                    for k in ("daz_cos_el_arcsec", "del_arcsec")}}, versions=versions)
     with engine.begin() as c:
         c.execute(insert(m.Campaign), campaigns)
         for i in range(0, len(sessions), 1000):

@@ -9,6 +9,7 @@ GB/T 17943 grade 1 / 2, 12-month validity, and the pre/post pairs of each campai
 from __future__ import annotations
 
 import os
+import statistics
 import sys
 import threading
 import uuid
@@ -35,6 +36,10 @@ PG_URL = os.environ.get("STARCAL_TEST_DATABASE_URL", "postgresql+psycopg://postg
 NOW = datetime(2026, 1, 1, tzinfo=UTC)
 #: GB/T 17943 (seed 001 §3): adjacent personal equations differ ≤ 0.06 s (grade 1) / 0.08 s (grade 2)
 BAND_S = {1: 0.06, 2: 0.08}
+#: and the σ of a point's longitude is at most 0.02 s (grade 1) / 0.04 s (grade 2)
+SIGMA_LON_S = {1: 0.02, 2: 0.04}
+#: with at least 12 (grade 1) / 6 (grade 2) groups at the point
+GROUPS_MIN = {1: 12, 2: 6}
 YEAR_DAYS = 365.2425
 KEY = "history-test-key-of-at-least-32-bytes!"
 
@@ -102,6 +107,17 @@ def _limits_ok(limits, xs):
     assert limits["lower_2sigma"] == pytest.approx(xs.mean() - 2 * sd, rel=1e-9, abs=1e-12)
 
 
+def _robust_verdict(value, reference: dict, session_id: int, min_reference: int = 8) -> str:
+    """The verdict against median ± k·1.4826·MAD of the reference without the session itself."""
+    others = [v for k, v in reference.items() if k != session_id]
+    if len(others) < min_reference:
+        return "not_enough_history"
+    med = statistics.median(others)
+    sig = 1.482602218505602 * statistics.median([abs(v - med) for v in others])
+    dev = abs(value - med)
+    return "out" if dev > 3 * sig else "warning" if dev > 2 * sig else "in"
+
+
 def test_synthetic_history_is_ten_years_of_5000_sessions(world):
     _client, truth = world
     assert len(truth.sessions) == 5000
@@ -130,11 +146,28 @@ def test_pointing_per_instrument_matches_truth(world):
                                    [s["sigma_arcsec"] for s in want], rtol=1e-12)
         assert [p["n"] for p in arc["points"]] == [s["n_pairs"] for s in want]
         _limits_ok(arc["limits"], [s["pointing_error_arcsec"] for s in want])
-        mu, sd = arc["limits"]["mean"], arc["limits"]["sigma"]
-        for p in arc["points"]:
-            dev = abs(p["value_arcsec"] - mu)
-            assert p["control"] == ("out" if dev > 3 * sd else "warning" if dev > 2 * sd else "in")
+        approved = {s["id"]: s["pointing_error_arcsec"] for s in truth.counted(("approved",))
+                    if s["instrument_id"] == ins and s["method"] == "arc_length"}
+        spec = synth.LIMITS[ins]
+        for p, s in zip(arc["points"], want, strict=True):
+            assert p["control"] == _robust_verdict(p["value_arcsec"], approved, s["id"])
+            assert p["control_n"] == len(approved) - (s["id"] in approved)
+            fails = [k for k, v, lim in (("pointing_error", abs(s["pointing_error_arcsec"]),
+                                          spec["arc_pointing_error_max_arcsec"]),
+                                         ("sigma", s["sigma_arcsec"], spec["arc_sigma_max_arcsec"])) if v > lim]
+            assert (p["spec"], p["spec_failed"]) == ("out" if fails else "in", fails)
+        assert {p["spec"] for p in arc["points"]} == {"in", "out"}
+        assert arc["spec_limits"]["pointing_error_max_arcsec"] == spec["arc_pointing_error_max_arcsec"]
+        assert arc["control_limits"]["median"] == pytest.approx(statistics.median(approved.values()))
         ta = [s for s in truth.counted() if s["instrument_id"] == ins and s["method"] == "time_angle"]
+        for quantity, key in (("ta_daz_cos_el", "daz_cos_el_arcsec"), ("ta_del", "del_arcsec")):
+            pts = series[quantity]["points"]
+            np.testing.assert_allclose([p["rms_arcsec"] for p in pts], [s[f"rms_{key}"] for s in ta], rtol=1e-9)
+            limit = spec.get(f"ta_{key.replace('_arcsec', '')}_rms_max_arcsec")
+            want_spec = ["no_limits" if limit is None else "out" if s[f"rms_{key}"] > limit else "in" for s in ta]
+            assert [p["spec"] for p in pts] == want_spec
+        if ins == 3:
+            assert {p["spec"] for p in series["ta_del"]["points"]} == {"in", "out"}
         np.testing.assert_allclose([p["value_arcsec"] for p in series["ta_del"]["points"]],
                                    [s["mean_del_arcsec"] for s in ta], rtol=1e-12)
         _limits_ok(series["ta_daz_cos_el"]["limits"], [s["mean_daz_cos_el_arcsec"] for s in ta])
@@ -200,8 +233,19 @@ def test_personal_equation_series_changes_and_validity(world):
         left = (expires - NOW).total_seconds() / 86400
         assert v["days_left"] == pytest.approx(left)
         assert v["status"] == ("expired" if left < 0 else "expiring" if left <= 30 else "valid")
+        approved = {s["id"]: s["personal_equation_s"] for s in truth.counted(("approved",))
+                    if s["method"] == "equal_altitude" and s["observer_id"] == series["observer_id"]
+                    and s["instrument_id"] == series["instrument_id"]}
+        assert [p["control"] for p in series["points"]] == [
+            _robust_verdict(s["personal_equation_s"], approved, s["id"]) for s in want]
+        # in specification: enough groups (the synthetic reports have 7) and σ of the point within
+        # the grade's limits (φ: 0.2″ passes both), and the change from the one before within the band
+        within_band = np.abs(np.diff(pe)) <= BAND_S[grade]
+        want_spec = [7 < GROUPS_MIN[grade] or s["sigma_s"] > SIGMA_LON_S[grade]
+                     or (i > 0 and not within_band[i - 1]) for i, s in enumerate(want)]
+        assert [p["spec"] == "out" for p in series["points"]] == want_spec
         assert series["stable"] == (bool(want_pass[-1]) and series["latest"]["control"] != "out"
-                                    and v["status"] != "expired")
+                                    and v["status"] != "expired" and series["latest"]["spec"] == "in")
     assert n_failed_total > 0  # the generator's jumps are caught by the band
 
 
@@ -278,9 +322,18 @@ def test_summary_answers_in_spec(world):
     got = _get(client, "summary", instrument_id=7, now=NOW.isoformat())
     assert got["n_sessions"] == sum(1 for s in truth.counted() if s["instrument_id"] == 7)
     pe_series = _get(client, "personal-equation", instrument_id=7, now=NOW.isoformat())["series"]
-    unstable = [s for s in pe_series if not s["stable"]]
-    assert got["in_spec"] == (not unstable and all(p["latest"]["control"] != "out" for p in got["pointing"]))
-    assert len(got["reasons"]) >= sum(len(s["problems"]) for s in unstable)
+    spec_problems = [d for s in pe_series for d in s["problem_details"] if d["kind"] == "spec"]
+    pointing_out = [p for p in got["pointing"] if p["latest"]["spec"] == "out"]
+    assert got["in_spec"] == (not spec_problems and not pointing_out)
+    assert len(got["reasons"]) == len(spec_problems) + len(pointing_out)
+    control_out = [p for p in [*got["pointing"], *got["personal_equation"]] if p["latest"]["control"] == "out"]
+    assert got["in_control"] == (not control_out)
+    assert len(got["control_reasons"]) == len(control_out)
+    # instrument 3 has limits: its latest arc and time-angle sessions are judged against them
+    lim3 = _get(client, "summary", instrument_id=3, method="arc_length", now=NOW.isoformat())
+    arc = [p for p in lim3["pointing"] if p["quantity"] == "arc_delta"][0]["latest"]
+    assert arc["spec"] in ("in", "out") and arc["spec"] == (
+        "out" if abs(arc["value_arcsec"]) > 2.5 or arc["sigma_arcsec"] > 1.2 else "in")
     facets = _get(client, "facets")
     assert sum(i["n_sessions"] for i in facets["instruments"]) == 5000
     assert len(facets["observers"]) == 24

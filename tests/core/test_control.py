@@ -23,7 +23,8 @@ def test_robust_limits_match_statistics_module():
     med, sig = _truth(xs)
     assert lim.median == pytest.approx(med, abs=1e-12) and lim.sigma == pytest.approx(sig, rel=1e-12)
     d = lim.to_dict()
-    assert d["upper_3sigma"] == pytest.approx(med + 3 * sig) and d["lower_2sigma"] == pytest.approx(med - 2 * sig)
+    assert d["upper_3sigma"] == pytest.approx(med + 3 * sig)
+    assert d["lower_2sigma"] == pytest.approx(med - 2 * sig)
     assert lim.n == 31 and lim.enough
 
 
@@ -35,7 +36,8 @@ def test_leave_one_out_never_uses_the_judged_value(n):
     got = control.leave_one_out(xs, ref, min_reference=3)
     ref_values = [x for x, r in zip(xs, ref, strict=True) if r]
     for i, (x, r) in enumerate(zip(xs, ref, strict=True)):
-        others = [v for j, (v, rr) in enumerate(zip(xs, ref, strict=True)) if rr and j != i] if r else ref_values
+        others = ([v for j, (v, rr) in enumerate(zip(xs, ref, strict=True)) if rr and j != i]
+                  if r else ref_values)
         if not others:
             assert got[i].median is None
             continue

@@ -161,7 +161,43 @@ class ApiKeyCreated(ApiKeyOut):
 # --- reference data ---------------------------------------------------------------------
 
 
-class InstrumentIn(Strict):
+#: an instrument limit in arcseconds: positive, at most a degree
+ArcsecLimit = Annotated[float, Field(gt=0, le=3600)] | None
+#: instrument fields that hold its specification (null: no limit set)
+INSTRUMENT_LIMIT_FIELDS = ("arc_pointing_error_max_arcsec", "arc_sigma_max_arcsec",
+                           "ta_daz_cos_el_rms_max_arcsec", "ta_del_rms_max_arcsec", "pe_rule_set", "pe_grade")
+
+
+class InstrumentLimits(Strict):
+    """The instrument's own specification per method, judged by history's "in specification"."""
+
+    arc_pointing_error_max_arcsec: ArcsecLimit = Field(
+        default=None, description="Arc length: |Δ| (pointing error) at most this")
+    arc_sigma_max_arcsec: ArcsecLimit = Field(
+        default=None, description="Arc length: σ of the pair residuals at most this")
+    ta_daz_cos_el_rms_max_arcsec: ArcsecLimit = Field(
+        default=None, description="Time angle: RMS of ΔA·cosE about zero at most this")
+    ta_del_rms_max_arcsec: ArcsecLimit = Field(
+        default=None, description="Time angle: RMS of ΔE about zero at most this")
+    pe_rule_set: str | None = Field(default=None, min_length=1, max_length=100,
+                                    description="Equal altitude: the rule set (e.g. GB/T 17943-2000)")
+    pe_grade: Literal[1, 2] | None = Field(default=None, description="Equal altitude: the rule set's grade")
+
+    @field_validator("pe_rule_set")
+    @classmethod
+    def _known_rule_set(cls, v: str | None) -> str | None:
+        if v is None:
+            return v
+        from ..standards import list_rule_sets
+
+        names = sorted({r["name"] for r in list_rule_sets()})
+        for name in names:
+            if name.lower() == v.lower():
+                return name
+        raise ValueError(f"unknown rule set {v!r}; known: {', '.join(names)}")
+
+
+class InstrumentIn(InstrumentLimits):
     kind: InstrumentKind
     serial: str = Field(min_length=1, max_length=100)
     model: str = Field(default="", max_length=200)
@@ -169,7 +205,9 @@ class InstrumentIn(Strict):
     notes: str = Field(default="", max_length=5000)
 
 
-class InstrumentPatch(Strict):
+class InstrumentPatch(InstrumentLimits):
+    """Changed fields; a limit sent as null is cleared."""
+
     kind: InstrumentKind | None = None
     model: str | None = Field(default=None, max_length=200)
     owner: str | None = Field(default=None, max_length=200)
@@ -184,6 +222,12 @@ class InstrumentOut(Out):
     owner: str
     notes: str
     created_at: datetime
+    arc_pointing_error_max_arcsec: float | None = None
+    arc_sigma_max_arcsec: float | None = None
+    ta_daz_cos_el_rms_max_arcsec: float | None = None
+    ta_del_rms_max_arcsec: float | None = None
+    pe_rule_set: str | None = None
+    pe_grade: int | None = None
 
 
 class SiteCreate(Strict):

@@ -87,6 +87,13 @@ class Instrument(Base):
     owner: Mapped[str] = mapped_column(String(200), default="")
     notes: Mapped[str] = mapped_column(Text, default="")
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utcnow)
+    # the instrument's own specification (null: none set); history's "in specification"
+    arc_pointing_error_max_arcsec: Mapped[float | None] = mapped_column(Double)  # |Δ| ≤
+    arc_sigma_max_arcsec: Mapped[float | None] = mapped_column(Double)  # σ of the pairs ≤
+    ta_daz_cos_el_rms_max_arcsec: Mapped[float | None] = mapped_column(Double)  # RMS of ΔA·cosE ≤
+    ta_del_rms_max_arcsec: Mapped[float | None] = mapped_column(Double)  # RMS of ΔE ≤
+    pe_rule_set: Mapped[str | None] = mapped_column(String(100))  # e.g. "GB/T 17943-2000"
+    pe_grade: Mapped[int | None] = mapped_column(Integer)  # 1 | 2 of that rule set
 
 
 class Site(Base):

@@ -5,13 +5,25 @@ Each session counts with its newest reduction version (a ``NOT EXISTS`` on the
 stored report in SQL — ``json_extract`` on SQLite; on PostgreSQL the ``json`` column is cast to
 ``jsonb`` once per row in a materialised CTE — so only a handful of scalars per session travel
 to Python. Stored reductions never change, so those scalars are memoised per engine and a
-repeated query reads no JSON at all. Control limits, the personal-equation change band and the
-12-month validity come from :mod:`starcal.reporting` with the limits of the rule set
+repeated query reads no JSON at all. The personal-equation change band and the 12-month
+validity come from :mod:`starcal.reporting` with the limits of the rule set
 (:mod:`starcal.standards`).
+
+Each session gets two separate verdicts:
+
+- ``spec`` (*in specification*): against the instrument's own limits (arc length |Δ| and σ,
+  time-angle RMS, the personal-equation rule set and grade; :class:`Instrument` columns);
+- ``control`` (*in statistical control*): against robust limits (median, 1.4826·MAD) of the
+  *other* approved sessions of the same instrument and quantity (personal equation: the same
+  observer and instrument), never the session itself (:mod:`starcal.standards.control`);
+  ``not_enough_history`` below ``min_reference`` of them.
+
+``limits`` (mean ± 2σ/3σ of the shown sessions) stays as a description of the series only.
 """
 
 from __future__ import annotations
 
+import math
 import threading
 import weakref
 from collections import OrderedDict, defaultdict
@@ -32,6 +44,7 @@ from ... import reporting
 from ...db.base import UTCDateTime
 from ...db.models import SESSION_STATUSES, Campaign, Instrument, ObservationSession, Reduction, Site, User
 from ...standards import DEFAULT_RULE_SET, load_rule_set
+from ...standards import control as robust
 from ..deps import current_principal, get_db
 from ..schemas import MAX_ID, Method, Status
 
@@ -54,6 +67,8 @@ _REPORT_NUMBERS = {
     "personal_equation_s": ("personal_equation_s",),
     "sigma_personal_equation_s": ("sigma_personal_equation_s",),
     "n_groups": ("n_groups",),
+    "sigma_longitude_s": ("sigma_longitude_s",),
+    "sigma_latitude_arcsec": ("sigma_latitude_arcsec",),
 }
 _REPORT_STRINGS = {
     "report_grade": ("grade",),
@@ -99,6 +114,11 @@ class Filters:
     grade: int | None = None
     method: list[str] | None = None
     status: list[str] | None = None
+    min_reference: int = robust.DEFAULT_MIN_REFERENCE
+
+    def reference(self) -> Filters:
+        """The approved sessions of the same instruments and methods, whatever the other filters."""
+        return Filters(instrument_id=self.instrument_id, method=self.method, status=["approved"])
 
     def where(self) -> list:
         S = ObservationSession
@@ -135,8 +155,11 @@ def filters_dep(
                               "results (arc-length and time-angle results have none and stay in)"),
     method: list[Method] | None = Query(None),
     status: list[Status] | None = Query(None, description="session statuses; default submitted, approved"),
+    min_reference: int = Query(robust.DEFAULT_MIN_REFERENCE, ge=3, le=1000,
+                               description="fewest other approved sessions that give a control verdict"),
 ) -> Filters:
-    return Filters(date_from, date_to, instrument_id, observer_id, site_id, grade, method, status)
+    return Filters(date_from, date_to, instrument_id, observer_id, site_id, grade, method, status,
+                   min_reference)
 
 
 class Row:
@@ -299,7 +322,7 @@ def load_rows(db: Session, flt: Filters) -> list[Row]:
     return rows
 
 
-# --- computations on rows --------------------------------------------------------------------
+# --- verdicts: in specification, in statistical control --------------------------------------
 
 _POINTING_QUANTITIES = {
     # quantity: (method, value key, sigma key, n key)
@@ -307,67 +330,216 @@ _POINTING_QUANTITIES = {
     "ta_daz_cos_el": ("time_angle", "mean_daz_cos_el_arcsec", "sigma_daz_cos_el_arcsec", "n"),
     "ta_del": ("time_angle", "mean_del_arcsec", "sigma_del_arcsec", "n"),
 }
+#: the instrument columns that limit each quantity: (|value| limit, σ limit, RMS limit)
+_SPEC_COLUMNS = {
+    "arc_delta": ("arc_pointing_error_max_arcsec", "arc_sigma_max_arcsec", None),
+    "ta_daz_cos_el": (None, None, "ta_daz_cos_el_rms_max_arcsec"),
+    "ta_del": (None, None, "ta_del_rms_max_arcsec"),
+}
+LIMIT_COLUMNS = ("arc_pointing_error_max_arcsec", "arc_sigma_max_arcsec", "ta_daz_cos_el_rms_max_arcsec",
+                 "ta_del_rms_max_arcsec", "pe_rule_set", "pe_grade")
 
 
-def _point(r: Row, value: float, sigma: float | None, n, control: str) -> dict:
+def instrument_limits(db: Session, ids: Iterable[int | None]) -> dict[int, dict]:
+    """Instrument id → its specification columns (None where no limit is set)."""
+    ids = sorted({i for i in ids if i})
+    if not ids:
+        return {}
+    cols = [getattr(Instrument, c) for c in LIMIT_COLUMNS]
+    return {r[0]: dict(zip(LIMIT_COLUMNS, r[1:], strict=True))
+            for r in db.execute(select(Instrument.id, *cols).where(Instrument.id.in_(ids)))}
+
+
+def rms_about_zero(mean: float | None, sigma: float | None, n) -> float | None:
+    """RMS of n residuals about zero from their mean and sample σ: √(mean² + σ²·(n−1)/n)."""
+    if mean is None or n is None or n < 1:
+        return None
+    var = 0.0 if n < 2 or sigma is None else sigma * sigma * (n - 1) / n
+    return math.sqrt(mean * mean + var)
+
+
+def pointing_spec(quantity: str, value: float, sigma: float | None, n, limits: dict | None) -> dict:
+    """``{spec, spec_failed, rms_arcsec?}`` of one session's quantity against the instrument's limits.
+
+    ``spec``: ``in``, ``out``, ``unknown`` (a limited number is missing) or ``no_limits``.
+    """
+    abs_col, sigma_col, rms_col = _SPEC_COLUMNS[quantity]
+    limits = limits or {}
+    checks: list[tuple[str, float | None, float]] = []
+    out: dict = {}
+    if abs_col and limits.get(abs_col) is not None:
+        checks.append(("pointing_error", abs(value), limits[abs_col]))
+    if sigma_col and limits.get(sigma_col) is not None:
+        checks.append(("sigma", sigma, limits[sigma_col]))
+    if rms_col:
+        rms = rms_about_zero(value, sigma, n)
+        out["rms_arcsec"] = rms
+        if limits.get(rms_col) is not None:
+            checks.append(("rms", rms, limits[rms_col]))
+    failed = [code for code, v, lim in checks if v is not None and v > lim]
+    if not checks:
+        verdict = "no_limits"
+    elif failed:
+        verdict = "out"
+    elif any(v is None for _, v, _ in checks):
+        verdict = "unknown"
+    else:
+        verdict = "in"
+    out.update(spec=verdict, spec_failed=failed)
+    return out
+
+
+def spec_limits_of(quantity: str, limits: dict | None) -> dict:
+    abs_col, sigma_col, rms_col = _SPEC_COLUMNS[quantity]
+    limits = limits or {}
+    return {"pointing_error_max_arcsec": limits.get(abs_col) if abs_col else None,
+            "sigma_max_arcsec": limits.get(sigma_col) if sigma_col else None,
+            "rms_max_arcsec": limits.get(rms_col) if rms_col else None}
+
+
+class ControlReference:
+    """Reference values (approved sessions) of one series and each judged session's limits."""
+
+    def __init__(self, ref: dict[int, float], min_reference: int, all_points: bool):
+        self.ref, self.min_reference = ref, min_reference
+        self.whole = robust.robust_limits(ref.values(), min_reference)
+        self._loo: dict[int, robust.RobustLimits] = {}
+        if all_points and ref:
+            ids = list(ref)
+            loo = robust.leave_one_out([ref[i] for i in ids], [True] * len(ids), min_reference)
+            self._loo = dict(zip(ids, loo, strict=True))
+
+    def limits(self, session_id: int) -> robust.RobustLimits:
+        """Limits from the reference without ``session_id``."""
+        if session_id not in self.ref:
+            return self.whole
+        if session_id not in self._loo:
+            self._loo[session_id] = robust.robust_limits(
+                [v for k, v in self.ref.items() if k != session_id], self.min_reference)
+        return self._loo[session_id]
+
+    def judge(self, session_id: int, value: float) -> dict:
+        lim = self.limits(session_id)
+        z = robust.z_score(value, lim)
+        return {"control": robust.classify(value, lim), "control_n": lim.n,
+                "control_z": None if z is None else round(z, 3)}
+
+
+# --- computations on rows --------------------------------------------------------------------
+
+
+def _point(r: Row, value: float, sigma: float | None, n, verdicts: dict) -> dict:
     return {"session_id": r.session_id, "at": r.at.isoformat(), "status": r.status,
             "observer_id": r.observer_id, "site_id": r.site_id, "reduction_version": r.version,
             "grade": r.grade, "value_arcsec": value, "sigma_arcsec": sigma,
-            "n": int(n) if n is not None else None, "control": control}
+            "n": int(n) if n is not None else None, **verdicts}
 
 
-def pointing_series(rows: Sequence[Row], with_points: bool = True) -> list[dict]:
-    """Per instrument and quantity: Δ and σ per session with mean ± 2σ / 3σ control limits.
+def pointing_series(rows: Sequence[Row], with_points: bool = True, ref_rows: Sequence[Row] = (),
+                    limits_by_instrument: dict[int, dict] | None = None,
+                    min_reference: int = robust.DEFAULT_MIN_REFERENCE) -> list[dict]:
+    """Per instrument and quantity: Δ and σ per session with both verdicts.
 
-    Without ``with_points`` only the limits and the latest point are built (the summary).
+    ``ref_rows``: the approved sessions the control limits come from (default: the approved
+    ones among ``rows``). Without ``with_points`` only the latest point is built (the summary).
     """
-    grouped: dict[tuple, list[Row]] = defaultdict(list)
-    for r in rows:
-        for quantity, (method, vkey, _skey, _nkey) in _POINTING_QUANTITIES.items():
-            if r.method == method and r.values.get(vkey) is not None:
-                grouped[(r.instrument_id, quantity)].append(r)
+    def by_group(rs: Iterable[Row]) -> dict[tuple, list[Row]]:
+        grouped: dict[tuple, list[Row]] = defaultdict(list)
+        for r in rs:
+            for quantity, (method, vkey, _skey, _nkey) in _POINTING_QUANTITIES.items():
+                if r.method == method and r.values.get(vkey) is not None:
+                    grouped[(r.instrument_id, quantity)].append(r)
+        return grouped
+
+    grouped = by_group(rows)
+    refs = by_group(ref_rows or [r for r in rows if r.status == "approved"])
+    limits_by_instrument = limits_by_instrument or {}
     out = []
     for (instrument_id, quantity), rs in sorted(grouped.items(), key=lambda kv: (kv[0][0] or 0, kv[0][1])):
         _method, vkey, skey, nkey = _POINTING_QUANTITIES[quantity]
+        ref_values = {r.session_id: r.values[vkey] for r in refs.get((instrument_id, quantity), [])}
+        ref = ControlReference(ref_values, min_reference, with_points)
+        ins_limits = limits_by_instrument.get(instrument_id)
         values = [r.values[vkey] for r in rs]
         sigmas = [r.values.get(skey) for r in rs]
-        limits = reporting.control_limits(values)
         series = {"instrument_id": instrument_id, "quantity": quantity, "method": _method, "n": len(rs),
-                  "limits": limits.to_dict(), "sigma_limits": reporting.control_limits(sigmas).to_dict()}
+                  "limits": reporting.control_limits(values).to_dict(),
+                  "sigma_limits": reporting.control_limits(sigmas).to_dict(),
+                  "control_limits": ref.whole.to_dict(), "spec_limits": spec_limits_of(quantity, ins_limits)}
+
+        judged = zip(rs, values, sigmas, strict=True) if with_points else [(rs[-1], values[-1], sigmas[-1])]
+        pts = [_point(r, v, sg, r.values.get(nkey), {**ref.judge(r.session_id, v), **pointing_spec(
+            quantity, v, sg, r.values.get(nkey), ins_limits)}) for r, v, sg in judged]
+        series["latest"] = pts[-1]
         if with_points:
-            pts = [_point(r, v, sg, r.values.get(nkey), reporting.classify(v, limits))
-                   for r, v, sg in zip(rs, values, sigmas, strict=True)]
-            series["latest"], series["points"] = pts[-1], pts
-        else:
-            r = rs[-1]
-            series["latest"] = _point(r, values[-1], sigmas[-1], r.values.get(nkey),
-                                      reporting.classify(values[-1], limits))
+            series["points"] = pts
         out.append(series)
     return out
 
 
-def _pe_point(r: Row, pe: float, control: str) -> dict:
+def _pe_point(r: Row, pe: float, verdicts: dict) -> dict:
     return {**r.base(), "personal_equation_s": pe, "sigma_s": r.values.get("sigma_personal_equation_s"),
-            "campaign_id": r.campaign_id, "campaign_phase": r.campaign_phase, "control": control}
+            "campaign_id": r.campaign_id, "campaign_phase": r.campaign_phase, **verdicts}
+
+
+def _pe_spec(r: Row, rules: RuleSetChecks, change: dict | None) -> dict:
+    """The session against the rule set's point rules, and its change from the one before."""
+    values = {k: r.values.get(k) for k in ("n_groups", "sigma_longitude_s", "sigma_latitude_arcsec")}
+    if values["sigma_longitude_s"] is None:
+        values["sigma_longitude_s"] = r.values.get("sigma_personal_equation_s")
+    checks = rules.rule_set.evaluate("point", values)
+    failed = [c["rule"] for c in checks if not c["passed"]]
+    if change is not None and not change["passed_change"]:
+        failed.append("personal_equation_change_max")
+    return {"spec": "out" if failed else "in", "spec_failed": failed}
+
+
+@dataclass(frozen=True)
+class RuleSetChecks:
+    rule_set: object
+    source: str  # "instrument" | "session"
+
+
+def _pe_rule_set(ins_limits: dict | None, grade: int | None) -> RuleSetChecks:
+    if ins_limits and (ins_limits.get("pe_grade") or ins_limits.get("pe_rule_set")):
+        return RuleSetChecks(load_rule_set(ins_limits.get("pe_rule_set") or DEFAULT_RULE_SET,
+                                           ins_limits.get("pe_grade") or 2), "instrument")
+    return RuleSetChecks(load_rule_set(DEFAULT_RULE_SET, grade if grade in (1, 2) else 2), "session")
 
 
 def pe_series(rows: Sequence[Row], now: datetime, warn_days: int, grade: int | None,
-              with_points: bool = True) -> list[dict]:
-    """Per observer × instrument: dλ ± σ, control limits, adjacent changes, validity of the latest.
+              with_points: bool = True, ref_rows: Sequence[Row] = (),
+              limits_by_instrument: dict[int, dict] | None = None,
+              min_reference: int = robust.DEFAULT_MIN_REFERENCE) -> list[dict]:
+    """Per observer × instrument: dλ ± σ, both verdicts, adjacent changes, validity of the latest.
 
-    Without ``with_points`` the points and changes are left out (the summary and expiry lists).
+    The instrument's rule set and grade (else the session's) give the change band, the
+    validity and the point rules of "in specification". Without ``with_points`` the points
+    and changes are left out (the summary and expiry lists).
     """
-    grouped: dict[tuple, list[Row]] = defaultdict(list)
-    for r in rows:
-        if r.values.get("personal_equation_s") is not None:
-            grouped[(r.observer_id, r.instrument_id)].append(r)
+    def by_pair(rs: Iterable[Row]) -> dict[tuple, list[Row]]:
+        grouped: dict[tuple, list[Row]] = defaultdict(list)
+        for r in rs:
+            if r.values.get("personal_equation_s") is not None:
+                grouped[(r.observer_id, r.instrument_id)].append(r)
+        return grouped
+
+    grouped = by_pair(rows)
+    refs = by_pair(ref_rows or [r for r in rows if r.status == "approved"])
+    limits_by_instrument = limits_by_instrument or {}
     out = []
     for (observer_id, instrument_id), rs in sorted(grouped.items(), key=lambda kv: (kv[0][0], kv[0][1] or 0)):
+        ins_limits = limits_by_instrument.get(instrument_id)
         series_grade = grade or next((r.grade for r in reversed(rs) if r.grade), None)
-        rules = pe_rules(series_grade)
+        checks = _pe_rule_set(ins_limits, series_grade)
+        if checks.source == "instrument":
+            series_grade = checks.rule_set.grade
+        rules = pe_rules(series_grade, checks.rule_set.name)
         pe = [r.values["personal_equation_s"] for r in rs]
+        ref_values = {r.session_id: r.values["personal_equation_s"]
+                      for r in refs.get((observer_id, instrument_id), [])}
+        ref = ControlReference(ref_values, min_reference, with_points)
         limits = reporting.control_limits(pe)
-        controls = [reporting.classify(v, limits) for v in pe]
         changes = []
         for a, b, va, vb in zip(rs, rs[1:], pe, pe[1:], strict=False):
             c = reporting.change(va, vb, a.at, b.at, rules.change_limit_s, rules.validity_months).to_dict()
@@ -375,36 +547,48 @@ def pe_series(rows: Sequence[Row], now: datetime, warn_days: int, grade: int | N
                      before_at=a.at.isoformat(), after_at=b.at.isoformat())
             changes.append(c)
 
-        latest = _pe_point(rs[-1], pe[-1], controls[-1])
+        judged = range(len(rs)) if with_points else [len(rs) - 1]
+        pts = [_pe_point(rs[i], pe[i], {**ref.judge(rs[i].session_id, pe[i]), **_pe_spec(
+            rs[i], checks, changes[i - 1] if i else None)}) for i in judged]
+        latest = pts[-1]
         warn_details: list[dict] = []
         valid = reporting.validity(rs[-1].at, now, rules.validity_months, warn_days).to_dict()
         last = changes[-1] if changes else None
-        # each problem as text and as {code, parameters} for the review pages' message table
+        # each problem as text and as {code, parameters} for the review pages' message table;
+        # "kind": spec (the standard's rules) or control (the statistical verdict)
         details: list[dict] = []
         if last and not last["passed_change"]:
             lim = rules.change_limit_s
-            details.append({"code": "change_exceeds", "change": round(last["change_s"], 3), "limit": lim,
-                            "text": f"last change {last['change_s']:+.3f} s exceeds ±{lim} s"})
+            details.append({"code": "change_exceeds", "kind": "spec", "change": round(last["change_s"], 3),
+                            "limit": lim, "text": f"last change {last['change_s']:+.3f} s exceeds ±{lim} s"})
         if last and not last["passed_interval"]:
-            details.append({"code": "interval", "months": round(last["months_apart"], 1),
+            details.append({"code": "interval", "kind": "spec", "months": round(last["months_apart"], 1),
                             "max": rules.validity_months,
                             "text": f"last two calibrations {last['months_apart']:.1f} months apart "
                                     f"(> {rules.validity_months})"})
+        failed_rules = [f for f in latest["spec_failed"] if f != "personal_equation_change_max"]
+        if failed_rules:
+            details.append({"code": "pe_spec", "kind": "spec", "rules": ", ".join(failed_rules),
+                            "text": f"latest calibration fails {', '.join(failed_rules)} of {rules.source}"})
         if latest["control"] == "out":
-            details.append({"code": "pe_out", "text": "latest personal equation outside mean ± 3σ"})
+            details.append({"code": "pe_out", "kind": "control",
+                            "text": "latest personal equation outside the control limits "
+                                    "(median ± 3σ̂ of the other approved calibrations)"})
         if valid["status"] in ("expired", "expiring"):
             days = round(abs(valid["days_left"]))
-            entry = {"code": valid["status"], "days": days, "date": valid["expires_at"][:10],
+            entry = {"code": valid["status"], "kind": "spec", "days": days, "date": valid["expires_at"][:10],
                      "text": valid["warning"]}
             (details if valid["status"] == "expired" else warn_details).append(entry)
         problems = [d["text"] for d in details]
         series = {"observer_id": observer_id, "instrument_id": instrument_id, "n": len(rs),
                   "grade": rules.grade, "grade_assumed": series_grade is None, "rules": rules.__dict__,
-                  "limits": limits.to_dict(), "n_changes_failed": sum(not c["passed"] for c in changes),
+                  "rules_from": checks.source, "limits": limits.to_dict(),
+                  "control_limits": ref.whole.to_dict(),
+                  "n_changes_failed": sum(not c["passed"] for c in changes),
                   "last_change": last, "latest": latest, "validity": valid, "stable": not problems,
                   "problems": problems, "problem_details": details, "warning_details": warn_details}
         if with_points:
-            series["points"] = [_pe_point(r, v, c) for r, v, c in zip(rs, pe, controls, strict=True)]
+            series["points"] = pts
             series["changes"] = changes
         out.append(series)
     return out
@@ -480,13 +664,40 @@ def _now(now: datetime | None) -> datetime:
     return now if now.tzinfo else now.replace(tzinfo=UTC)
 
 
-@router.get("/pointing", summary="Pointing error Δ and σ per instrument over time, with control limits")
+@dataclass
+class View:
+    """The rows a route shows, the approved rows their control limits come from, the limits."""
+
+    rows: list[Row]
+    ref: list[Row]
+    limits: dict[int, dict]
+    min_reference: int
+
+
+def view(db: Session, flt: Filters) -> View:
+    rows = load_rows(db, flt)
+    ref = load_rows(db, flt.reference())
+    return View(rows, ref, instrument_limits(db, (r.instrument_id for r in rows)), flt.min_reference)
+
+
+def _pointing(v: View, rows: Sequence[Row] | None = None, with_points: bool = True) -> list[dict]:
+    rows = v.rows if rows is None else rows
+    return pointing_series([r for r in rows if r.method in POINTING_METHODS], with_points,
+                           [r for r in v.ref if r.method in POINTING_METHODS], v.limits, v.min_reference)
+
+
+def _pe(v: View, now: datetime, warn_days: int, grade: int | None, with_points: bool = True) -> list[dict]:
+    return pe_series([r for r in v.rows if r.method == "equal_altitude"], now, warn_days, grade, with_points,
+                     [r for r in v.ref if r.method == "equal_altitude"], v.limits, v.min_reference)
+
+
+@router.get("/pointing", summary="Pointing error Δ and σ per instrument over time, with both verdicts")
 def get_pointing(flt: Filters = Depends(filters_dep), db: Session = Depends(get_db),
                  _user=Depends(current_principal)) -> JSONResponse:
     if not flt.method:
         flt.method = list(POINTING_METHODS)
-    rows = load_rows(db, flt)
-    return _json({"filters": flt.as_dict(), "series": pointing_series(rows), "names": names(db, rows)})
+    v = view(db, flt)
+    return _json({"filters": flt.as_dict(), "series": _pointing(v), "names": names(db, v.rows)})
 
 
 @router.get("/personal-equation", summary="Personal equations per observer and instrument over time")
@@ -494,9 +705,9 @@ def get_personal_equation(flt: Filters = Depends(filters_dep), db: Session = Dep
                           _user=Depends(current_principal), now: datetime | None = Query(None),
                           warn_days: int = Query(reporting.DEFAULT_WARN_DAYS, ge=0, le=366)) -> JSONResponse:
     flt.method = ["equal_altitude"]
-    rows = load_rows(db, flt)
+    v = view(db, flt)
     return _json({"filters": flt.as_dict(), "now": _now(now).isoformat(),
-            "series": pe_series(rows, _now(now), warn_days, flt.grade), "names": names(db, rows)})
+            "series": _pe(v, _now(now), warn_days, flt.grade), "names": names(db, v.rows)})
 
 
 @router.get("/campaigns", summary="Pre/post campaign personal-equation pairs and their change")
@@ -513,8 +724,8 @@ def get_expiry(flt: Filters = Depends(filters_dep), db: Session = Depends(get_db
                _user=Depends(current_principal), now: datetime | None = Query(None),
                warn_days: int = Query(reporting.DEFAULT_WARN_DAYS, ge=0, le=366)) -> JSONResponse:
     flt.method = ["equal_altitude"]
-    rows = load_rows(db, flt)
-    series = pe_series(rows, _now(now), warn_days, flt.grade, with_points=False)
+    v = view(db, flt)
+    series = _pe(v, _now(now), warn_days, flt.grade, with_points=False)
     items = [{"observer_id": s["observer_id"], "instrument_id": s["instrument_id"], "grade": s["grade"],
               "last_session_id": s["latest"]["session_id"],
               "personal_equation_s": s["latest"]["personal_equation_s"],
@@ -522,38 +733,68 @@ def get_expiry(flt: Filters = Depends(filters_dep), db: Session = Depends(get_db
     items.sort(key=lambda x: x["days_left"])
     return _json({"now": _now(now).isoformat(), "warn_days": warn_days, "items": items,
             "n_expired": sum(i["status"] == "expired" for i in items),
-            "n_expiring": sum(i["status"] == "expiring" for i in items), "names": names(db, rows)})
+            "n_expiring": sum(i["status"] == "expiring" for i in items), "names": names(db, v.rows)})
 
 
-@router.get("/summary", summary="Is this instrument within spec? Is this observer's dλ stable?")
+def _latest_text(s: dict) -> str:
+    v = s["latest"]["value_arcsec"]
+    return f"instrument {s['instrument_id']}: latest {s['quantity']} {v:+.2f}\""
+
+
+@router.get("/summary", summary="Is this instrument in specification and in statistical control? "
+                                "Is this observer's dλ stable?")
 def get_summary(flt: Filters = Depends(filters_dep), db: Session = Depends(get_db),
                 _user=Depends(current_principal), now: datetime | None = Query(None),
                 warn_days: int = Query(reporting.DEFAULT_WARN_DAYS, ge=0, le=366)) -> JSONResponse:
+    """Two verdicts on the latest session of each series.
+
+    ``in_spec``: no latest session outside the instrument's limits and no personal-equation
+    rule broken (change band, interval, expiry, the grade's point rules); null when no
+    instrument in view has a limit for what it measured. ``in_control``: no latest session
+    outside the robust control limits; null when none has enough history to be judged.
+    """
     flt.method = None
-    rows = load_rows(db, flt)
-    pointing = pointing_series([r for r in rows if r.method in POINTING_METHODS], with_points=False)
-    pe = pe_series([r for r in rows if r.method == "equal_altitude"], _now(now), warn_days, flt.grade,
-                   with_points=False)
-    reasons: list[dict] = []  # {code, instrument_id, observer_id?, …, text}
+    v = view(db, flt)
+    pointing = _pointing(v, with_points=False)
+    pe = _pe(v, _now(now), warn_days, flt.grade, with_points=False)
+    reasons: list[dict] = []  # spec: {code, instrument_id, observer_id?, …, text}
+    control_reasons: list[dict] = []
     for s in pointing:
-        if s["latest"]["control"] == "out":
-            v = s["latest"]["value_arcsec"]
-            reasons.append({"code": "pointing_out", "instrument_id": s["instrument_id"],
-                            "quantity": s["quantity"], "value": round(v, 2),
-                            "text": f"instrument {s['instrument_id']}: latest {s['quantity']} {v:+.2f}\" "
-                                    "outside mean ± 3σ"})
+        latest = s["latest"]
+        if latest["spec"] == "out":
+            reasons.append({"code": "pointing_spec", "kind": "spec", "instrument_id": s["instrument_id"],
+                            "quantity": s["quantity"], "value": round(latest["value_arcsec"], 2),
+                            "failed": latest["spec_failed"],
+                            "text": f"{_latest_text(s)} outside the instrument's limits "
+                                    f"({', '.join(latest['spec_failed'])})"})
+        if latest["control"] == "out":
+            control_reasons.append({"code": "pointing_out", "kind": "control",
+                                    "instrument_id": s["instrument_id"], "quantity": s["quantity"],
+                                    "value": round(latest["value_arcsec"], 2),
+                                    "text": f"{_latest_text(s)} outside the control limits "
+                                            "(median ± 3σ̂ of the other approved sessions)"})
     warnings: list[dict] = []
     for s in pe:
         who = {"observer_id": s["observer_id"], "instrument_id": s["instrument_id"]}
         prefix = f"observer {s['observer_id']} / instrument {s['instrument_id']}: "
-        reasons += [{**d, **who, "text": prefix + d["text"]} for d in s["problem_details"]]
+        for d in s["problem_details"]:
+            to = reasons if d["kind"] == "spec" else control_reasons
+            to.append({**d, **who, "text": prefix + d["text"]})
         warnings += [{**d, **who, "text": prefix + d["text"]} for d in s["warning_details"]]
-    return _json({"filters": flt.as_dict(), "now": _now(now).isoformat(), "n_sessions": len(rows),
-            "in_spec": bool(rows) and not reasons, "reasons": [r["text"] for r in reasons],
-            "warnings": [w["text"] for w in warnings], "reason_details": reasons, "warning_details": warnings,
+    judged_spec = [s["latest"]["spec"] for s in pointing if s["latest"]["spec"] != "no_limits"] + \
+                  ["in" for _ in pe]
+    judged_control = [s["latest"]["control"] for s in [*pointing, *pe]
+                      if s["latest"]["control"] not in (robust.NOT_ENOUGH, "unknown")]
+    in_spec = (not reasons) if (v.rows and judged_spec) else (False if reasons else None)
+    in_control = (not control_reasons) if judged_control else (False if control_reasons else None)
+    return _json({"filters": flt.as_dict(), "now": _now(now).isoformat(), "n_sessions": len(v.rows),
+            "in_spec": in_spec, "in_control": in_control,
+            "reasons": [r["text"] for r in reasons], "control_reasons": [r["text"] for r in control_reasons],
+            "warnings": [w["text"] for w in warnings], "reason_details": reasons,
+            "control_details": control_reasons, "warning_details": warnings,
             "pointing": pointing,
             "personal_equation": pe,
-            "names": names(db, rows)})
+            "names": names(db, v.rows)})
 
 
 @router.get("/facets", summary="Instruments, observers and sites that have sessions, for the filters")

@@ -1,4 +1,8 @@
-"""Instruments (phototheodolite, total station, theodolite, ...): supervisors register them."""
+"""Instruments (phototheodolite, total station, theodolite, ...): supervisors register them.
+
+An instrument carries its own specification (``arc_*``, ``ta_*``, ``pe_*`` limits, all
+optional), against which the history judges each session "in specification".
+"""
 
 from __future__ import annotations
 
@@ -10,7 +14,7 @@ from ...db import repo
 from ...db.base import utcnow
 from ..deps import CurrentUser, DbSession, Supervisor, commit
 from ..errors import ERROR_RESPONSES, conflict
-from ..schemas import InstrumentIn, InstrumentOut, InstrumentPatch, PathId
+from ..schemas import INSTRUMENT_LIMIT_FIELDS, InstrumentIn, InstrumentOut, InstrumentPatch, PathId
 from ._common import get_or_404
 
 router = APIRouter(prefix="/api/v1/instruments", tags=["instruments"], responses=ERROR_RESPONSES)
@@ -39,6 +43,8 @@ def get_instrument(instrument_id: PathId, who: CurrentUser, db: DbSession) -> m.
 def patch_instrument(instrument_id: PathId, body: InstrumentPatch, who: Supervisor,
                      db: DbSession) -> m.Instrument:
     row = get_or_404(db, m.Instrument, instrument_id, "instrument")
-    repo.update(db, who, row, body.model_dump(exclude_unset=True, exclude_none=True))
+    changes = {k: v for k, v in body.model_dump(exclude_unset=True).items()
+               if v is not None or k in INSTRUMENT_LIMIT_FIELDS}
+    repo.update(db, who, row, changes)
     commit(db)
     return row

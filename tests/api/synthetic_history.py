@@ -164,8 +164,8 @@ def build(engine: Engine, n_sessions: int = 5000, seed: int = 20261214) -> Histo
         else:
             rep = _ta_report(rng, rng.gauss(1.0, 0.8), rng.gauss(-2.0, 0.8), rng.randint(10, 30))
             add("time_angle", at, ins, obs, site, rep, status,
-                {**{k: rep[k] for k in ("mean_daz_cos_el_arcsec", "mean_del_arcsec", "sigma_daz_cos_el_arcsec",
-                                        "sigma_del_arcsec", "n")},
+                {**{k: rep[k] for k in ("mean_daz_cos_el_arcsec", "mean_del_arcsec",
+                                        "sigma_daz_cos_el_arcsec", "sigma_del_arcsec", "n")},
                  # RMS about zero of the sightings' residuals, straight from the rows
                  **{f"rms_{k}": (sum(r[k] ** 2 for r in rep["sightings"]) / rep["n"]) ** 0.5
                     for k in ("daz_cos_el_arcsec", "del_arcsec")}}, versions=versions)

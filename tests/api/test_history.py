@@ -152,9 +152,10 @@ def test_pointing_per_instrument_matches_truth(world):
         for p, s in zip(arc["points"], want, strict=True):
             assert p["control"] == _robust_verdict(p["value_arcsec"], approved, s["id"])
             assert p["control_n"] == len(approved) - (s["id"] in approved)
-            fails = [k for k, v, lim in (("pointing_error", abs(s["pointing_error_arcsec"]),
-                                          spec["arc_pointing_error_max_arcsec"]),
-                                         ("sigma", s["sigma_arcsec"], spec["arc_sigma_max_arcsec"])) if v > lim]
+            checks = (("pointing_error", abs(s["pointing_error_arcsec"]),
+                       spec["arc_pointing_error_max_arcsec"]),
+                      ("sigma", s["sigma_arcsec"], spec["arc_sigma_max_arcsec"]))
+            fails = [k for k, v, lim in checks if v > lim]
             assert (p["spec"], p["spec_failed"]) == ("out" if fails else "in", fails)
         assert {p["spec"] for p in arc["points"]} == {"in", "out"}
         assert arc["spec_limits"]["pointing_error_max_arcsec"] == spec["arc_pointing_error_max_arcsec"]
@@ -162,9 +163,10 @@ def test_pointing_per_instrument_matches_truth(world):
         ta = [s for s in truth.counted() if s["instrument_id"] == ins and s["method"] == "time_angle"]
         for quantity, key in (("ta_daz_cos_el", "daz_cos_el_arcsec"), ("ta_del", "del_arcsec")):
             pts = series[quantity]["points"]
-            np.testing.assert_allclose([p["rms_arcsec"] for p in pts], [s[f"rms_{key}"] for s in ta], rtol=1e-9)
+            rms = [s[f"rms_{key}"] for s in ta]
+            np.testing.assert_allclose([p["rms_arcsec"] for p in pts], rms, rtol=1e-9)
             limit = spec.get(f"ta_{key.replace('_arcsec', '')}_rms_max_arcsec")
-            want_spec = ["no_limits" if limit is None else "out" if s[f"rms_{key}"] > limit else "in" for s in ta]
+            want_spec = ["no_limits" if limit is None else "out" if x > limit else "in" for x in rms]
             assert [p["spec"] for p in pts] == want_spec
         if ins == 3:
             assert {p["spec"] for p in series["ta_del"]["points"]} == {"in", "out"}
@@ -241,7 +243,7 @@ def test_personal_equation_series_changes_and_validity(world):
         # in specification: enough groups (the synthetic reports have 7) and σ of the point within
         # the grade's limits (φ: 0.2″ passes both), and the change from the one before within the band
         within_band = np.abs(np.diff(pe)) <= BAND_S[grade]
-        want_spec = [7 < GROUPS_MIN[grade] or s["sigma_s"] > SIGMA_LON_S[grade]
+        want_spec = [GROUPS_MIN[grade] > 7 or s["sigma_s"] > SIGMA_LON_S[grade]
                      or (i > 0 and not within_band[i - 1]) for i, s in enumerate(want)]
         assert [p["spec"] == "out" for p in series["points"]] == want_spec
         assert series["stable"] == (bool(want_pass[-1]) and series["latest"]["control"] != "out"
@@ -326,7 +328,8 @@ def test_summary_answers_in_spec(world):
     pointing_out = [p for p in got["pointing"] if p["latest"]["spec"] == "out"]
     assert got["in_spec"] == (not spec_problems and not pointing_out)
     assert len(got["reasons"]) == len(spec_problems) + len(pointing_out)
-    control_out = [p for p in [*got["pointing"], *got["personal_equation"]] if p["latest"]["control"] == "out"]
+    series = [*got["pointing"], *got["personal_equation"]]
+    control_out = [p for p in series if p["latest"]["control"] == "out"]
     assert got["in_control"] == (not control_out)
     assert len(got["control_reasons"]) == len(control_out)
     # instrument 3 has limits: its latest arc and time-angle sessions are judged against them

@@ -33,7 +33,7 @@ from datetime import UTC, date, datetime, time
 from typing import Annotated
 
 import orjson
-from fastapi import APIRouter, Depends, Query
+from fastapi import APIRouter, Depends, Path, Query
 from fastapi.responses import JSONResponse
 from pydantic import Field
 from sqlalchemy import Float, String, cast, exists, func, select, type_coerce
@@ -46,6 +46,7 @@ from ...db.models import SESSION_STATUSES, Campaign, Instrument, ObservationSess
 from ...standards import DEFAULT_RULE_SET, load_rule_set
 from ...standards import control as robust
 from ..deps import current_principal, get_db
+from ..errors import ApiError
 from ..schemas import MAX_ID, Method, Status
 
 router = APIRouter(prefix="/api/v1/history", tags=["history"])
@@ -795,6 +796,55 @@ def get_summary(flt: Filters = Depends(filters_dep), db: Session = Depends(get_d
             "pointing": pointing,
             "personal_equation": pe,
             "names": names(db, v.rows)})
+
+
+@router.get("/sessions/{session_id}", summary="The two verdicts of one session (any status)")
+def get_session_verdicts(session_id: Annotated[int, Path(ge=1, le=MAX_ID)], db: Session = Depends(get_db),
+                         _user=Depends(current_principal), now: datetime | None = Query(None),
+                         min_reference: int = Query(robust.DEFAULT_MIN_REFERENCE, ge=3, le=1000),
+                         ) -> JSONResponse:
+    """What the history says of this session's newest reduction: per quantity (pointing) or
+    for its personal equation, ``spec`` against the instrument's limits and ``control``
+    against the other approved sessions (the session itself never among them)."""
+    s = db.get(ObservationSession, session_id)
+    if s is None:
+        raise ApiError(404, f"no session {session_id}", "session_id")
+    flt = Filters(instrument_id=[s.instrument_id] if s.instrument_id else None, method=[s.method],
+                  status=list(SESSION_STATUSES), min_reference=min_reference)
+    same = [r for r in load_rows(db, flt) if r.instrument_id == s.instrument_id]
+    ref = [r for r in same if r.status == "approved"]
+    mine = [r for r in same if r.session_id == s.id]
+    limits = instrument_limits(db, [s.instrument_id])
+    out = {"session_id": s.id, "method": s.method, "status": s.status, "instrument_id": s.instrument_id,
+           "observer_id": s.observer_id, "min_reference": min_reference, "reduction_version": None,
+           "pointing": [], "personal_equation": None}
+    if mine:
+        out["reduction_version"] = mine[0].version
+    if mine and s.method in POINTING_METHODS:
+        for x in pointing_series(mine, False, ref, limits, min_reference):
+            vkey = _POINTING_QUANTITIES[x["quantity"]][1]
+            out["pointing"].append({"quantity": x["quantity"], "spec_limits": x["spec_limits"],
+                                    "control_limits": _limits_without(vkey, ref, s.id, min_reference),
+                                    **x["latest"]})
+    elif mine:  # the calibrations of this observer with this instrument up to this one
+        series_rows = [r for r in same if r.observer_id == s.observer_id and r.at <= mine[0].at
+                       and (r.status in DEFAULT_STATUSES or r.session_id == s.id)]
+        series = pe_series(series_rows, _now(now), reporting.DEFAULT_WARN_DAYS, None, False,
+                           [r for r in ref if r.observer_id == s.observer_id], limits, min_reference)
+        if series:
+            x = series[0]
+            mine_ref = [r for r in ref if r.observer_id == s.observer_id]
+            out["personal_equation"] = {
+                "rules": x["rules"], "rules_from": x["rules_from"], "grade": x["grade"],
+                "last_change": x["last_change"], **x["latest"],
+                "control_limits": _limits_without("personal_equation_s", mine_ref, s.id, min_reference)}
+    return _json(out)
+
+
+def _limits_without(vkey: str, ref: Sequence[Row], session_id: int, min_reference: int) -> dict:
+    """The robust limits the session was judged against (the reference without it)."""
+    values = [r.values.get(vkey) for r in ref if r.session_id != session_id]
+    return robust.robust_limits(values, min_reference).to_dict()
 
 
 @router.get("/facets", summary="Instruments, observers and sites that have sessions, for the filters")

@@ -7,13 +7,16 @@
 - ``POST /api/v1/review/sessions/{id}/decision``: approve or return, supervisors only, a
   comment required. It goes through the sessions router's own status rules, so an
   approved session stays immutable (409) and the audit log records the change.
+- ``POST /api/v1/review/sessions/{id}/sightings/{sighting_id}/exclusion``: a supervisor
+  excludes or restores one sighting with a reason (audited) and the session is reduced
+  again into a new version, in one transaction.
 """
 
 from __future__ import annotations
 
 from typing import Literal
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Request
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 from sqlalchemy import and_, or_, select
 from sqlalchemy.orm import Session
@@ -21,9 +24,11 @@ from sqlalchemy.orm import Session
 from ... import __version__
 from ...db import models as m
 from ...db import repo
+from ...db.base import utcnow
 from ..deps import CurrentUser, DbSession, Supervisor
-from ..errors import ERROR_RESPONSES
-from ..schemas import AuditOut, PathId, ReductionOut, SessionOut, SessionPatch, SightingOut
+from ..errors import ERROR_RESPONSES, ApiError
+from ..schemas import AuditOut, PathId, ReduceIn, ReductionOut, SessionOut, SessionPatch, SightingOut
+from . import pointing_models
 from . import sessions as sessions_routes
 
 router = APIRouter(prefix="/api/v1/review", tags=["review"], responses=ERROR_RESPONSES)
@@ -118,3 +123,62 @@ def decide(session_id: PathId, body: DecisionIn, who: Supervisor, db: DbSession)
     status = "approved" if body.decision == "approve" else "returned"
     patch = SessionPatch(status=status, review_comment=body.comment)
     return sessions_routes.patch_session(session_id, patch, who, db)
+
+
+# --- excluding / restoring a sighting from the review page ---------------------------------
+
+
+class ExclusionChangeIn(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+    excluded: bool = Field(description="true: leave the reading out; false: restore it")
+    reason: str = Field(min_length=1, max_length=500, description="Why (required, kept in the audit log)")
+
+    @field_validator("reason")
+    @classmethod
+    def _reason_not_blank(cls, v: str) -> str:
+        if not v.strip():
+            raise ValueError("give the reason for excluding or restoring this reading")
+        return v.strip()
+
+
+class ExclusionChangeOut(BaseModel):
+    sighting: SightingOut
+    reduction: ReductionOut
+
+
+def _options_again(newest: m.Reduction | None) -> dict:
+    """The newest version's options, sent again (a stored model by id, not its copied terms)."""
+    options = dict(newest.options or {}) if newest else {}
+    if options.get(pointing_models.OPTION) is not None:
+        options.pop("pointing_model", None)
+    return options
+
+
+@router.post("/sessions/{session_id}/sightings/{sighting_id}/exclusion", response_model=ExclusionChangeOut,
+             status_code=201, summary="Exclude or restore a sighting with a reason and reduce again "
+                                      "(supervisors; a new reduction version)")
+def change_exclusion(session_id: PathId, sighting_id: PathId, body: ExclusionChangeIn, request: Request,
+                     who: Supervisor, db: DbSession) -> ExclusionChangeOut:
+    """The flag, its audit entry (with the reason) and the new reduction version are stored in
+    one transaction with the newest version's options: if the reduction fails, nothing is."""
+    s = sessions_routes.load(db, session_id)
+    row = db.get(m.Sighting, sighting_id)
+    if row is None or row.session_id != s.id:
+        raise ApiError(404, f"session {session_id} has no sighting {sighting_id}", "sighting_id")
+    sessions_routes.ensure_writer(s, who)
+    if row.excluded == body.excluded:
+        state = "excluded" if row.excluded else "included"
+        raise ApiError(409, f"sighting {sighting_id} is already {state}", "excluded")
+    before = repo.snapshot(row)
+    row.excluded = body.excluded
+    row.exclusion_reason = body.reason if body.excluded else None
+    row.excluded_by_id = who.user_id
+    row.excluded_at = utcnow()
+    db.flush()
+    repo.audit(db, who, "exclude" if body.excluded else "include", row, before,
+               after={**repo.snapshot(row), "reason": body.reason})
+    newest = (repo.session_reductions(db, s.id) or [None])[-1]
+    reduction = sessions_routes.reduce_session(session_id, request, who, db,
+                                               ReduceIn(options=_options_again(newest)))
+    return ExclusionChangeOut(sighting=SightingOut.model_validate(row), reduction=reduction)

@@ -6,27 +6,43 @@ export function nameOf(names, kind, id) {
   return (names && names[kind] && names[kind][String(id)]) || (id == null ? "—" : `#${id}`);
 }
 
+/** The two verdicts of the latest sessions: in specification (the instruments' own limits and
+ * the rule set) and in statistical control (robust limits from the other approved sessions). */
 export function verdictCard(summary, pe, st) {
   const observerView = st.observer_id && !st.instrument_id;
-  let ok;
-  let label;
   if (!summary.n_sessions) {
     return el("div", { class: "verdict none", id: "verdict" }, t("review.no_data"));
   }
+  let ok;
+  let label;
   if (observerView) {
     ok = pe.series.length > 0 && pe.series.every((s) => s.stable);
     label = ok ? t("review.stable") : t("review.unstable");
   } else {
     ok = summary.in_spec;
-    label = ok ? t("review.in_spec") : t("review.out_of_spec");
+    label = ok === null ? t("review.spec_no_limits") : ok ? t("review.in_spec") : t("review.out_of_spec");
   }
+  const ctl = summary.in_control;
+  const ctlLabel = ctl === null ? t("review.not_enough_history") : ctl ? t("review.in_control") : t("review.out_of_control");
+  const cls = (v) => (v === null ? "none" : v ? "ok" : "bad");
+  const list = (id, title, items) => (items.length ? el("div", { class: "card", id }, el("h3", {}, title),
+    el("ul", {}, items.map((r) => el("li", {}, problemText(summary.names, r))))) : null);
   return el("div", {},
-    el("div", { class: `verdict ${ok ? "ok" : "bad"}`, id: "verdict", dataset: { ok: String(ok) } },
-      `${t("review.verdict")}: ${label}`),
-    summary.reason_details.length ? el("div", { class: "card", id: "reasons" }, el("h3", {}, t("review.reasons")),
-      el("ul", {}, summary.reason_details.map((r) => el("li", {}, problemText(summary.names, r))))) : null,
-    summary.warning_details.length ? el("div", { class: "card", id: "warnings" }, el("h3", {}, t("review.warnings")),
-      el("ul", {}, summary.warning_details.map((r) => el("li", {}, problemText(summary.names, r))))) : null);
+    el("div", { class: "verdicts" },
+      el("div", { class: `verdict ${cls(ok)}`, id: "verdict", dataset: { ok: String(ok) } },
+        `${t("review.verdict_spec")}: ${label}`),
+      el("div", { class: `verdict ${cls(ctl)}`, id: "verdict-control", dataset: { ok: String(ctl) } },
+        `${t("review.verdict_control")}: ${ctlLabel}`)),
+    list("reasons", t("review.reasons"), summary.reason_details),
+    list("control-reasons", t("review.control_reasons"), summary.control_details || []),
+    list("warnings", t("review.warnings"), summary.warning_details));
+}
+
+/** A verdict word of one session: spec (in/out/unknown/no_limits) or control (in/warning/out/…). */
+export function verdictBadge(kind, value) {
+  if (value === null || value === undefined) return "—";
+  const cls = { in: "pass", out: "fail", warning: "status-expiring" }[value] || "muted";
+  return el("span", { class: `${cls} verdict-${kind}`, dataset: { verdict: value || "" } }, t(`review.${kind}_${value}`));
 }
 
 /** A server problem {code, parameters} in the page's language, with display names. */
@@ -36,6 +52,11 @@ export function problemText(names, d) {
     quantity: d.quantity ? t(QUANTITY_LABEL[d.quantity]) : "" };
   const text = t(`review.reason.${d.code}`, params);
   return text === `review.reason.${d.code}` ? d.text : text;
+}
+
+/** Robust control limits drawn as the chart's centre line and bands (median ± 2σ̂ / 3σ̂). */
+function chartLimits(l) {
+  return l ? { ...l, mean: l.median } : null;
 }
 
 const QUANTITY_LABEL = { arc_delta: "review.arc_delta", ta_daz_cos_el: "review.ta_daz_cos_el", ta_del: "review.ta_del" };
@@ -48,12 +69,15 @@ function openSessionOnClick(div) {
 }
 
 function limitsRow(label, l, digits) {
-  return { cells: [label, String(l.n), fmt(l.mean, digits), fmt(l.sigma, digits), `${fmt(l.lower_2sigma, digits)} … ${fmt(l.upper_2sigma, digits)}`,
+  return { attrs: { dataset: { enough: String(l.enough) } }, cells: [label, `${l.n}${l.enough ? "" : ` (${t("review.not_enough_history")})`}`,
+    fmt(l.median, digits), fmt(l.sigma, digits), `${fmt(l.lower_2sigma, digits)} … ${fmt(l.upper_2sigma, digits)}`,
     `${fmt(l.lower_3sigma, digits)} … ${fmt(l.upper_3sigma, digits)}`] };
 }
 
+/** Control limits from the approved sessions: n, median, σ̂ = 1.4826·MAD, ±2σ̂, ±3σ̂. */
 export function limitsTable(rows, id) {
-  return table2([t("review.series"), "n", t("review.mean"), "σ", t("review.control_2s"), t("review.control_3s")], rows, { id });
+  return el("div", {}, table2([t("review.series"), t("review.n_approved"), t("review.median"), "σ̂", t("review.control_2s"),
+    t("review.control_3s")], rows, { id }), el("p", { class: "muted" }, t("review.control_note")));
 }
 
 export async function pointingCharts(container, pointing, { staticPlot = false } = {}) {
@@ -67,12 +91,12 @@ export async function pointingCharts(container, pointing, { staticPlot = false }
   for (const [i, s] of pointing.series.entries()) {
     const label = t(QUANTITY_LABEL[s.quantity]);
     const title = `${nameOf(pointing.names, "instruments", s.instrument_id)} — ${label}`;
-    await draw(divs[i], controlChart(s.points, s.limits, { y: "value_arcsec", sigma: "sigma_arcsec", title,
+    await draw(divs[i], controlChart(s.points, chartLimits(s.control_limits), { y: "value_arcsec", sigma: "sigma_arcsec", title,
       yTitle: "″", name: label, text: (p) => `#${p.session_id} ${nameOf(pointing.names, "observers", p.observer_id)}` }), { staticPlot });
     if (!staticPlot) openSessionOnClick(divs[i]);
   }
   container.append(limitsTable(pointing.series.map((s) => limitsRow(
-    `${nameOf(pointing.names, "instruments", s.instrument_id)} — ${t(QUANTITY_LABEL[s.quantity])} (″)`, s.limits, 2)), "pointing-limits"));
+    `${nameOf(pointing.names, "instruments", s.instrument_id)} — ${t(QUANTITY_LABEL[s.quantity])} (″)`, s.control_limits, 2)), "pointing-limits"));
 }
 
 function seriesLabel(names, s) {
@@ -92,7 +116,7 @@ function peInfo(s, names) {
 async function drawSeries(pe, s, peDiv, chDiv, staticPlot) {
   peDiv.dataset.points = String(s.points.length);
   chDiv.dataset.points = String(s.changes.length);
-  await draw(peDiv, controlChart(s.points, s.limits, { y: "personal_equation_s", sigma: "sigma_s",
+  await draw(peDiv, controlChart(s.points, chartLimits(s.control_limits), { y: "personal_equation_s", sigma: "sigma_s",
     title: `${t("review.pe_chart_of")} ${seriesLabel(pe.names, s)}`, yTitle: "dλ (s)", name: "dλ" }), { staticPlot });
   if (!staticPlot) openSessionOnClick(peDiv);
   await draw(chDiv, changeChart(s.changes, t("review.change_chart")), { staticPlot });
@@ -125,7 +149,7 @@ export async function peCharts(container, pe, { all = false, staticPlot = false 
     chooser.addEventListener("change", show);
     await show();
   }
-  container.append(limitsTable(pe.series.map((s) => limitsRow(`${seriesLabel(pe.names, s)} (s)`, s.limits, 3)), "pe-limits"));
+  container.append(limitsTable(pe.series.map((s) => limitsRow(`${seriesLabel(pe.names, s)} (s)`, s.control_limits, 3)), "pe-limits"));
 }
 
 export function campaignsTable(camp) {
@@ -157,11 +181,13 @@ export function sessionsTable(pointing, pe) {
   for (const p of pts) seen.set(p.session_id, p);
   const latest = [...seen.values()].sort((a, b) => (a.at < b.at ? 1 : -1)).slice(0, 40);
   return el("section", { id: "sessions" }, el("h2", {}, t("review.sessions")),
-    table2([t("review.date"), t("review.method"), t("review.observer"), t("review.instrument"), t("review.status"), ""],
-      latest.map((p) => ({ cells: [p.at.slice(0, 16).replace("T", " "), p.method,
+    table2([t("review.date"), t("review.method"), t("review.observer"), t("review.instrument"), t("review.status"),
+      t("review.verdict_spec"), t("review.verdict_control"), ""],
+      latest.map((p) => ({ attrs: { dataset: { session: String(p.session_id) } }, cells: [p.at.slice(0, 16).replace("T", " "), p.method,
         nameOf(pointing.names, "observers", p.observer_id) || p.observer_id,
-        nameOf(pointing.names, "instruments", p.instrument_id), p.status,
-        el("a", { href: `session.html?id=${p.session_id}` }, t("review.open"))] }))));
+        nameOf(pointing.names, "instruments", p.instrument_id), p.status, verdictBadge("spec", p.spec),
+        verdictBadge("control", p.control), el("a", { href: `session.html?id=${p.session_id}` }, t("review.open"))] })),
+      { id: "sessions-table" }));
 }
 
 
@@ -169,10 +195,11 @@ export function sessionsTable(pointing, pe) {
 export function pointingTables(pointing) {
   return el("section", { id: "pointing-tables" }, pointing.series.map((s) => el("div", {},
     el("h3", {}, `${nameOf(pointing.names, "instruments", s.instrument_id)} — ${t(QUANTITY_LABEL[s.quantity])}`),
-    table2([t("review.date"), t("review.session"), t("review.observer"), "″", "σ (″)", "n", t("review.control_state")],
-      s.points.map((p) => ({ attrs: { class: p.control === "out" ? "rejected" : "" }, cells: [p.at.slice(0, 10), `#${p.session_id}`,
+    table2([t("review.date"), t("review.session"), t("review.observer"), "″", "σ (″)", "n", t("review.verdict_spec"),
+      t("review.verdict_control")],
+      s.points.map((p) => ({ attrs: { class: p.control === "out" || p.spec === "out" ? "rejected" : "" }, cells: [p.at.slice(0, 10), `#${p.session_id}`,
         nameOf(pointing.names, "observers", p.observer_id), fmt(p.value_arcsec, 2), fmt(p.sigma_arcsec, 2), String(p.n ?? ""),
-        p.control] })), { class: "pointing-table" }))));
+        verdictBadge("spec", p.spec), verdictBadge("control", p.control)] })), { class: "pointing-table" }))));
 }
 
 export function peTables(pe) {
@@ -180,14 +207,14 @@ export function peTables(pe) {
     const change = new Map(s.changes.map((c) => [c.after_session_id, c]));
     return el("div", {}, el("h3", {}, seriesLabel(pe.names, s)),
       table2([t("review.date"), t("review.expires"), t("review.session"), t("review.pe"), t("review.sigma_s"), t("review.change"),
-        t("review.limit"), t("review.result"), t("review.control_state")],
+        t("review.limit"), t("review.result"), t("review.verdict_spec"), t("review.verdict_control")],
       s.points.map((p) => {
         const c = change.get(p.session_id);
         // valid for the rule set's interval (months of 365.2425/12 days), as the server computes it
         const until = new Date(Date.parse(p.at) + s.rules.validity_months * 30.436875 * 86400000).toISOString().slice(0, 10);
         return { attrs: { class: c && !c.passed ? "rejected" : "" }, cells: [p.at.slice(0, 10), until, `#${p.session_id}`,
           fmt(p.personal_equation_s, 3), fmt(p.sigma_s, 3), c ? fmt(c.change_s, 3) : "", c ? `±${c.limit_s}` : "",
-          c ? passFail(c.passed) : "", p.control] };
+          c ? passFail(c.passed) : "", verdictBadge("spec", p.spec), verdictBadge("control", p.control)] };
       }), { class: "pe-table" }));
   }));
 }

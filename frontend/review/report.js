@@ -65,7 +65,7 @@ async function historyReport() {
     el("section", { id: "provenance" }, el("h2", {}, t("review.provenance")),
       el("dl", { class: "kv" },
         el("dt", {}, t("review.rule_set")), el("dd", {}, rules || "—"),
-        el("dt", {}, t("review.control_state")), el("dd", {}, `${t("review.control_2s")}, ${t("review.control_3s")} (σ: n − 1)`),
+        el("dt", {}, t("review.control_state")), el("dd", {}, t("review.control_note")),
         el("dt", {}, t("review.generated")), el("dd", {}, summary.now))),
     footer(`${kind} · ${who} · ${fmt(summary.n_sessions, 0)} ${t("review.sessions")}`));
 }

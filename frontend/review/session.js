@@ -1,7 +1,9 @@
-// Session review page: results and charts, rule checks, sightings with exclusions, the
+// Session review page: the session's two verdicts, results and charts, rule checks, rejected
+// readings, sightings with exclusions (supervisors exclude / restore with a reason), the
 // supervisor's approve/return with a comment, the audit trail, exports and the report link.
 import { api, el, initI18n, languageSwitch, showError, signOut, t, table2, withLogin } from "./common.js";
 import { headerFacts, provenanceBlock, renderPointingModel, renderResults, sightingsTable } from "./sessionview.js";
+import { exclusionControls, sessionVerdicts } from "./sessionchecks.js";
 
 const main = document.getElementById("main");
 const id = Number(new URLSearchParams(location.search).get("id"));
@@ -10,7 +12,7 @@ function auditTable(entries) {
   const summary = (e) => {
     const after = e.after || {};
     if (e.action.startsWith("status:")) return `${after.status || ""} ${after.review_comment ? `— ${after.review_comment}` : ""}`;
-    if (e.entity === "sightings" && e.action !== "create") return `${after.excluded ? t("review.excluded") : ""} ${after.exclusion_reason || ""}`;
+    if (e.entity === "sightings" && e.action !== "create") return `${after.excluded ? t("review.excluded") : ""} ${after.reason || after.exclusion_reason || ""}`;
     if (e.entity === "reductions") return `v${after.version ?? ""}`;
     return "";
   };
@@ -61,17 +63,26 @@ async function render() {
   who.replaceChildren(`${bundle.viewer.username} (${bundle.viewer.role}) `,
     el("button", { type: "button", class: "secondary", id: "sign-out", onclick: signOut }, t("review.logout")));
   const results = el("section", { id: "results-section" });
+  let verdicts;
+  try {
+    verdicts = sessionVerdicts(await api(`/api/v1/history/sessions/${id}`));
+  } catch (e) {
+    verdicts = el("p", { class: "error", id: "session-verdicts" }, `${e.status || ""}: ${e.message}`);
+  }
+  const sightings = sightingsTable(bundle.sightings);
+  const canExclude = ["supervisor", "admin"].includes(bundle.viewer.role) && !bundle.immutable;
+  const exclusion = canExclude ? exclusionControls(sightings, bundle, render) : null;
   main.replaceChildren(
     el("div", { class: "actions" },
       el("a", { href: `report.html?session=${id}`, id: "print-link" }, el("button", { type: "button" }, t("review.print"))),
       el("a", { href: `/api/v1/exports/sessions/${id}.json`, id: "export-json" }, t("review.export_json")),
       el("a", { href: `/api/v1/exports/sessions/${id}.csv?part=sightings`, id: "export-csv" }, `${t("review.export_csv")} (${t("review.sightings")})`),
       el("a", { href: `/api/v1/exports/sessions/${id}.csv?part=results`, id: "export-results-csv" }, `${t("review.export_csv")} (${t("review.results")})`)),
-    headerFacts(bundle), results);
-  await renderResults(results, bundle);
+    headerFacts(bundle), verdicts, results);
+  await renderResults(results, bundle, { onExclude: exclusion ? exclusion.open : null });
   await renderPointingModel(results, bundle, { store: true });
   main.append(decisionForm(bundle, render),
-    el("h2", {}, t("review.sightings")), sightingsTable(bundle.sightings),
+    el("h2", {}, t("review.sightings")), sightings, exclusion ? exclusion.form : null,
     provenanceBlock(bundle),
     el("h2", {}, t("review.audit")), auditTable(bundle.audit));
   document.body.dataset.ready = "1";

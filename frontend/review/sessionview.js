@@ -3,6 +3,7 @@
 import { api, el, fmt, passFail, t, table2 } from "./common.js";
 import { arcLengthFigures, draw, equalAltitudeFigures, groupDeviations, pairFlag, pointingModelFigures,
   timeAngleFigures, timeAngleRows } from "./charts.js";
+import { rejectionsTable } from "./sessionchecks.js";
 
 export function instrumentName(names) {
   const i = names.instrument;
@@ -160,7 +161,8 @@ function groupTable(report) {
         d.within_k2 === undefined ? "" : passFail(d.within_k2), d.within_k3 === undefined ? "" : passFail(d.within_k3)] }))));
 }
 
-/** The results section: numbers, charts, checks, rejected points. */
+/** The results section: numbers, charts, checks, rejected points (``opts.onExclude(sighting,
+ * reason)``: an exclude button on each rejected reading). */
 export async function renderResults(container, bundle, opts = {}) {
   const red = bundle.reduction;
   if (!red) {
@@ -172,7 +174,8 @@ export async function renderResults(container, bundle, opts = {}) {
   await renderCharts(container, bundle, opts);
   if (report.method === "equal_altitude") container.append(groupTable(report));
   container.append(el("h2", {}, t("review.checks")), checksTable(report),
-    el("h2", {}, `${t("review.rejected")} / ${t("review.excluded")}`), flaggedList(report));
+    el("h2", {}, `${t("review.rejected")} / ${t("review.excluded")}`), flaggedList(report),
+    rejectionsTable(report, bundle.sightings, opts.onExclude));
   if ((report.warnings || []).length) {
     container.append(el("h3", {}, t("review.warnings")), el("ul", { id: "report-warnings" }, report.warnings.map((w) => el("li", {}, w))));
   }

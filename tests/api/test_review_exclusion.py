@@ -18,7 +18,7 @@ from starcal.db import models as m
 
 @pytest.fixture(scope="module")
 def night():
-    return make_night(4, n_pairs=8)
+    return make_night(4, n_pairs=8, options={"pairing": "preceding"})  # the generator's pairing
 
 
 def _count(api, model, **where):
@@ -31,7 +31,7 @@ def _count(api, model, **where):
 
 def _submitted(api, night, tag):
     obs = api.h("observer")
-    body = {"method": "arc_length", "title": tag, "site": night.doc["site"]}
+    body = {"method": "arc_length", "title": tag, "site": night.doc["site"], "options": night.doc["options"]}
     r = api.client.post("/api/v1/sessions", json=body, headers=obs)
     sid = r.json()["id"]
     sightings = [{**s, "client_id": f"{tag}-{i}"} for i, s in enumerate(night.doc["sightings"])]
@@ -75,7 +75,7 @@ def test_exclude_and_restore_make_new_versions_with_the_reason_audited(api, nigh
     assert v2["version"] == 2 and target["id"] not in v2["sighting_ids"]
     assert v2["report"]["n_pairs"] == v1["report"]["n_pairs"] - 1
     # Δ is the mean over the pairs that remain (v1's residuals are about v1's Δ), and the change
-    # is the generator's true d − K without that pair (to the reduction's accuracy)
+    # is the generator's: its true d − K without that pair against with it
     pairs = v1["report"]["pairs"]
     d1 = v1["report"]["pointing_error_arcsec"]
     others = [p["residual_arcsec"] for p in pairs if p["star_utc"][:19] != target["utc"][:19]]
@@ -84,7 +84,7 @@ def test_exclude_and_restore_make_new_versions_with_the_reason_audited(api, nigh
     truth = night.truth_diff_arcsec
     want = np.delete(truth, j).mean() - truth.mean()
     got_change = v2["report"]["pointing_error_arcsec"] - v1["report"]["pointing_error_arcsec"]
-    assert got_change == pytest.approx(want, abs=0.2) and abs(want) > 1  # the pair mattered
+    assert got_change == pytest.approx(want, abs=0.01) and abs(want) > 1  # the pair mattered
 
     r = api.client.post(_url(sid, target["id"]), json={"excluded": True, "reason": "again"}, headers=sup)
     assert r.status_code == 409 and r.json()["detail"][0]["field"] == "excluded"

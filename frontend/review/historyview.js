@@ -30,9 +30,9 @@ export function verdictCard(summary, pe, st) {
   return el("div", {},
     el("div", { class: "verdicts" },
       el("div", { class: `verdict ${cls(ok)}`, id: "verdict", dataset: { ok: String(ok) } },
-        `${t("review.verdict_spec")}: ${label}`),
+        `${t("review.verdict_spec_card")}: ${label}`),
       el("div", { class: `verdict ${cls(ctl)}`, id: "verdict-control", dataset: { ok: String(ctl) } },
-        `${t("review.verdict_control")}: ${ctlLabel}`)),
+        `${t("review.verdict_control_card")}: ${ctlLabel}`)),
     list("reasons", t("review.reasons"), summary.reason_details),
     list("control-reasons", t("review.control_reasons"), summary.control_details || []),
     list("warnings", t("review.warnings"), summary.warning_details));

@@ -5,6 +5,7 @@ exclusions show their reasons, and the pages render in zh-CN without untranslate
 from __future__ import annotations
 
 import re
+import statistics
 
 import numpy as np
 import pytest
@@ -113,13 +114,18 @@ def test_history_dashboard_two_clicks(new_context, seeded, api_client, test_outp
     in_time_order = sorted(seeded.arc_sessions, key=lambda s: started[s])
     delta = np.array([seeded.reports[s]["pointing_error_arcsec"] for s in in_time_order])
     traces = plot_data(page, f"chart-pointing-{seeded.instrument_id}-arc_delta")
-    assert len(traces) == 4  # values, mean, ±2σ, ±3σ
+    assert len(traces) == 4  # values, centre, ±2σ̂, ±3σ̂
     np.testing.assert_allclose(traces[0]["y"], delta)
-    np.testing.assert_allclose(traces[1]["y"], [delta.mean()] * 2)
-    sd = delta.std(ddof=1)
+    # the control limits: median and 1.4826·MAD of the approved nights (statistics module)
+    approved = [seeded.reports[s]["pointing_error_arcsec"] for s in in_time_order
+                if api_client.get(f"/api/v1/sessions/{s}").json()["status"] == "approved"]
+    med = statistics.median(approved)
+    sd = 1.482602218505602 * statistics.median([abs(x - med) for x in approved])
+    np.testing.assert_allclose(traces[1]["y"], [med] * 2)
     hi2, lo2 = traces[2]["y"][0], traces[2]["y"][3]
-    assert hi2 == pytest.approx(delta.mean() + 2 * sd) and lo2 == pytest.approx(delta.mean() - 2 * sd)
-    assert traces[3]["y"][0] == pytest.approx(delta.mean() + 3 * sd)
+    assert hi2 == pytest.approx(med + 2 * sd) and lo2 == pytest.approx(med - 2 * sd)
+    assert traces[3]["y"][0] == pytest.approx(med + 3 * sd)
+    assert page.locator("#verdict-control").get_attribute("data-ok") == "null"  # < 8 approved nights
 
     pe = np.array([seeded.reports[s]["personal_equation_s"] for s in seeded.ea_sessions])
     pe_traces = plot_data(page, "chart-pe")

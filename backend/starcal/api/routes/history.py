@@ -677,7 +677,11 @@ class View:
 
 def view(db: Session, flt: Filters) -> View:
     rows = load_rows(db, flt)
-    ref = load_rows(db, flt.reference())
+    narrowed = flt.date_from or flt.date_to or flt.observer_id or flt.site_id or flt.grade
+    if not narrowed and "approved" in (flt.status or DEFAULT_STATUSES):
+        ref = [r for r in rows if r.status == "approved"]  # the reference is among the rows already
+    else:
+        ref = load_rows(db, flt.reference())
     return View(rows, ref, instrument_limits(db, (r.instrument_id for r in rows)), flt.min_reference)
 
 

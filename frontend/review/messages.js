@@ -228,6 +228,7 @@ export const MESSAGES = {
     "review.cancel": "Cancel",
     "review.reason_required": "Reason (required)",
     "review.reason_missing": "A reason is required.",
+    "review.exclusion_frozen": "The session is submitted and frozen: return it to exclude or restore readings (a new reduction version).",
     "review.exclusion_done": "Done: reduction version {version} stored.",
   },
   "zh-CN": {
@@ -457,6 +458,7 @@ export const MESSAGES = {
     "review.cancel": "取消",
     "review.reason_required": "原因（必填）",
     "review.reason_missing": "必须填写原因。",
+    "review.exclusion_frozen": "该时段已提交并冻结：退回后方可剔除或恢复读数（生成新的平差版本）。",
     "review.exclusion_done": "完成：已保存平差版本 {version}。",
   },
 };

@@ -70,8 +70,13 @@ async function render() {
     verdicts = el("p", { class: "error", id: "session-verdicts" }, `${e.status || ""}: ${e.message}`);
   }
   const sightings = sightingsTable(bundle.sightings);
-  const canExclude = ["supervisor", "admin"].includes(bundle.viewer.role) && !bundle.immutable;
+  // supervisors exclude / restore while the session is a draft or returned: a submitted one is
+  // frozen (return it first), an approved one immutable
+  const supervises = ["supervisor", "admin"].includes(bundle.viewer.role);
+  const canExclude = supervises && ["draft", "returned"].includes(bundle.session.status);
   const exclusion = canExclude ? exclusionControls(sightings, bundle, render) : null;
+  const frozenNote = supervises && bundle.session.status === "submitted"
+    ? el("p", { id: "exclusion-frozen", class: "muted no-print" }, t("review.exclusion_frozen")) : null;
   main.replaceChildren(
     el("div", { class: "actions" },
       el("a", { href: `report.html?session=${id}`, id: "print-link" }, el("button", { type: "button" }, t("review.print"))),
@@ -82,7 +87,7 @@ async function render() {
   await renderResults(results, bundle, { onExclude: exclusion ? exclusion.open : null });
   await renderPointingModel(results, bundle, { store: true });
   main.append(decisionForm(bundle, render),
-    el("h2", {}, t("review.sightings")), sightings, exclusion ? exclusion.form : null,
+    el("h2", {}, t("review.sightings")), frozenNote, sightings, exclusion ? exclusion.form : null,
     provenanceBlock(bundle),
     el("h2", {}, t("review.audit")), auditTable(bundle.audit));
   document.body.dataset.ready = "1";

@@ -2,7 +2,8 @@
 and PostgreSQL.
 
 ``POST /api/v1/review/sessions/{id}/sightings/{sighting_id}/exclusion``: supervisors only, a
-reason required, audited, a new reduction version in the same transaction. The readings come
+reason required, audited, a new reduction version in the same transaction; a submitted session
+is frozen (409) until it is returned, an approved one for good. The readings come
 from the independent atco13 generator (tests/generators/arc_truth.py); the new Δ is checked
 against the generator's true d − K of the pairs that remain.
 """
@@ -29,7 +30,8 @@ def _count(api, model, **where):
         return s.scalar(q)
 
 
-def _submitted(api, night, tag):
+def _submitted(api, night, tag, returned=True):
+    """A reduced, submitted session (returned by the supervisor unless ``returned`` is false)."""
     obs = api.h("observer")
     body = {"method": "arc_length", "title": tag, "site": night.doc["site"], "options": night.doc["options"]}
     r = api.client.post("/api/v1/sessions", json=body, headers=obs)
@@ -40,6 +42,10 @@ def _submitted(api, night, tag):
     assert v1.status_code == 201, v1.text
     r = api.client.patch(f"/api/v1/sessions/{sid}", json={"status": "submitted"}, headers=obs)
     assert r.status_code == 200, r.text
+    if returned:
+        r = api.client.post(f"/api/v1/review/sessions/{sid}/decision", headers=api.h("supervisor"),
+                            json={"decision": "return", "comment": "check the rejected readings"})
+        assert r.status_code == 200, r.text
     rows = api.client.get(f"/api/v1/sessions/{sid}/sightings", headers=obs).json()
     return sid, rows, v1.json()
 
@@ -127,11 +133,15 @@ def test_failed_reduction_stores_no_flag_and_no_version(api, night, monkeypatch)
 
 
 def test_wrong_sighting_and_approved_session(api, night):
-    sid, rows, _ = _submitted(api, night, "appr")
+    sid, rows, _ = _submitted(api, night, "appr", returned=False)
     other, other_rows, _ = _submitted(api, night, "other")
     sup = api.h("supervisor")
     r = api.client.post(_url(sid, other_rows[0]["id"]), json={"excluded": True, "reason": "x"}, headers=sup)
     assert r.status_code == 404 and r.json()["detail"][0]["field"] == "sighting_id"
+    # submitted: frozen until returned (the records lifecycle); nothing is stored
+    r = api.client.post(_url(sid, rows[1]["id"]), json={"excluded": True, "reason": "late"}, headers=sup)
+    assert r.status_code == 409 and r.json()["detail"][0]["field"] == "status"
+    assert not api.client.get(f"/api/v1/sessions/{sid}/sightings", headers=sup).json()[1]["excluded"]
     body = {"decision": "approve", "comment": "ok"}
     r = api.client.post(f"/api/v1/review/sessions/{sid}/decision", json=body, headers=sup)
     assert r.status_code == 200, r.text
@@ -150,8 +160,6 @@ def test_one_sessions_verdicts(api, night):
     ins = api.client.post("/api/v1/instruments", json={"kind": "theodolite", "serial": "VERDICT-1",
                                                        "arc_pointing_error_max_arcsec": abs(delta) + 1,
                                                        "arc_sigma_max_arcsec": sigma / 2}, headers=sup).json()
-    assert api.client.patch(f"/api/v1/sessions/{sid}", json={"status": "returned", "review_comment": "x"},
-                            headers=sup).status_code == 200
     assert api.client.patch(f"/api/v1/sessions/{sid}", json={"instrument_id": ins["id"]},
                             headers=api.h("observer")).status_code == 200
     got = api.client.get(f"/api/v1/history/sessions/{sid}", headers=api.h("observer")).json()

@@ -3,9 +3,10 @@
 An arc-length night from the independent atco13 generator with one star sighting entered under
 another star's name (the wrong-star blunder). Its stored reduction carries the report's
 top-level ``rejected`` list (that pair, with the suggested identification: the star the
-generator really sighted). A supervisor sees the rejection with its suggestion, excludes the
-reading from that row (a reason is required; a new reduction version), then restores it from
-the sightings table; observers get no such controls. The history page shows both verdicts.
+generator really sighted). While submitted the session is frozen (the page says so and offers
+no control); once the supervisor returns it, they exclude the reading from the rejection's row
+(a reason is required; a new reduction version), then restore it from the sightings table;
+observers get no such controls. The history page shows both verdicts.
 """
 
 from __future__ import annotations
@@ -63,6 +64,14 @@ def test_rejections_exclude_and_restore(new_context, blunder, server_url, test_o
     bad_id = b["rows"][index]["id"]
     page = new_context(viewport=DESK).new_page()
     sign_in(page, f"/review/session.html?id={sid}", b["seeded"].supervisor)
+    # submitted: frozen, no exclude / restore control
+    assert page.locator("#exclusion-frozen").is_visible()
+    assert page.locator("button.exclude-btn, button.exclude-rejected").count() == 0
+    page.fill("#comment", "a wrong star in pair 4: exclude it")
+    page.click("#return")
+    page.wait_for_selector("#exclusion-form", state="attached")
+    page.wait_for_selector("body[data-ready='1']")
+    assert page.locator("#status").inner_text() == "returned"
     rows = page.locator("#rejections-table tbody tr")
     assert rows.count() == 1
     cells = [c.inner_text() for c in rows.first.locator("td").all()]
@@ -134,7 +143,11 @@ def test_observer_sees_rejections_without_controls_in_chinese(new_context, blund
                    json={"excluded": True, "reason": "mine"}, headers=h_obs)
     assert r.status_code == 403
 
-    # the history page: two verdicts for the instrument, control not judged (one session)
+    # the history page (submitted and approved sessions): two verdicts for the instrument,
+    # control not judged (one session)
+    url = f"{server_url}/api/v1/sessions/{b['sid']}"
+    if httpx.get(url, headers=h_obs).json()["status"] != "submitted":
+        assert httpx.patch(url, json={"status": "submitted"}, headers=h_obs).status_code == 200
     sign_in(page, f"/review/index.html?instrument_id={b['instrument_id']}", b["seeded"].observer)
     page.wait_for_selector("#verdict-control")
     summary = api_client.get("/api/v1/history/summary", params={"instrument_id": b["instrument_id"]}).json()

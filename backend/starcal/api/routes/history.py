@@ -43,7 +43,7 @@ from sqlalchemy.orm import Session, aliased
 from ... import reporting
 from ...db.base import UTCDateTime
 from ...db.models import SESSION_STATUSES, Campaign, Instrument, ObservationSession, Reduction, Site, User
-from ...standards import DEFAULT_RULE_SET, load_rule_set
+from ...standards import DEFAULT_RULE_SET, RuleSet, load_rule_set
 from ...standards import control as robust
 from ..deps import current_principal, get_db
 from ..errors import ApiError
@@ -497,7 +497,9 @@ def _pe_spec(r: Row, rules: RuleSetChecks, change: dict | None) -> dict:
 
 @dataclass(frozen=True)
 class RuleSetChecks:
-    rule_set: object
+    """The rule set a personal-equation series is judged by, and where it came from."""
+
+    rule_set: RuleSet
     source: str  # "instrument" | "session"
 
 

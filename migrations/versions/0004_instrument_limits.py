@@ -4,7 +4,7 @@ Arc length: |Δ| and σ limits; time angle: RMS limits of ΔA·cosE and ΔE; equ
 (personal equation): the rule set and grade. All nullable: no limit set.
 
 Revision ID: 0004_instrument_limits
-Revises: 0005_record_lifecycle
+Revises: 0005_deflection
 Create Date: 2026-12-16 00:00:00.000000
 """
 
@@ -14,7 +14,7 @@ import sqlalchemy as sa
 from alembic import op
 
 revision = "0004_instrument_limits"
-down_revision = "0005_record_lifecycle"
+down_revision = "0005_deflection"
 branch_labels = None
 depends_on = None
 

@@ -17,6 +17,7 @@ preceding Polaris).
 
 from __future__ import annotations
 
+import copy
 import math
 import warnings
 from dataclasses import dataclass, field
@@ -32,6 +33,17 @@ _J2000 = 2451545.0
 
 
 @dataclass
+class Blunder:
+    """The night with one sighting of another star entered under the planned name."""
+
+    doc: dict
+    index: int  # that sighting's index in the document
+    hip: int  # the star actually read
+    planned_hip: int
+    sep_deg: float  # its distance from the planned star
+
+
+@dataclass
 class Night:
     doc: dict
     latitude_deg: float
@@ -44,6 +56,7 @@ class Night:
     ie_arcsec: float
     true_az_rad: np.ndarray = field(repr=False, default=None)  # per sighting, observed (refracted)
     true_el_rad: np.ndarray = field(repr=False, default=None)
+    blunders: dict[str, Blunder] = field(default_factory=dict)  # by kind: "star", "polaris"
 
     @property
     def truth_delta_arcsec(self) -> float:
@@ -127,6 +140,9 @@ def make_night(
     give_eop: bool = False,
     latitude_deg: float | None = None,
     min_dec_deg: float = -90.0,
+    blunders: tuple[str, ...] = (),
+    blunder_sep_deg: tuple[float, float] = (1.0, 4.0),
+    blunder_hip: dict[str, int] | None = None,
 ) -> Night:
     """A random night: site, date, EOP, instrument errors, Polaris → star → Polaris … readings.
 
@@ -137,6 +153,12 @@ def make_night(
     the truth pairs then use the face-left star readings only. ``give_eop`` writes the
     generator's EOP into the document (the time-angle method needs them; arcs do not).
     ``latitude_deg`` and ``min_dec_deg`` (circumpolar stars) make long nights possible.
+
+    ``blunders`` ("star", "polaris"): for each kind, a copy of the night in which one random
+    star (Polaris) sighting reads a catalog neighbour ``blunder_sep_deg`` from the planned star
+    (at least 10° high), with the same instrument errors and noise, entered under the planned
+    name (``Night.blunders``); ``Night.doc`` stays the night done right. ``blunder_hip``
+    ({kind: HIP}) picks the star read instead (e.g. δ UMi for Polaris).
     """
     rng = np.random.default_rng(seed)
     cat = _stars()
@@ -219,6 +241,15 @@ def make_night(
                 "longitude_deg": lon + float(rng.uniform(-site_error_deg, site_error_deg)),
                 "height_m": max(0.0, h + float(rng.uniform(-100, 100))),
                 "approximate": site_error_deg > 0}
+    wrong = {}
+    first_face = np.array([f == "L" for f in face])  # with faces: the wrong star on both faces
+    for kind in blunders:
+        slot, j, sep = _neighbour(cat, idx, mjd, is_star & first_face, kind, blunder_sep_deg, seed,
+                                  (lat, lon, h, eop), (blunder_hip or {}).get(kind), ~is_star & first_face)
+        slots = np.array([slot, slot + 1] if faces else [slot])
+        m = tuple(x[slots] for x in meteo)
+        a1, e1 = observe(cat, np.full(slots.size, j), mjd[slots], lat, lon, h, eop, m)
+        wrong[kind] = (slots, j, sep, a1 + az_read[slots] - azr[slots], e1 + el_read[slots] - elr[slots])
     utc = iso(mjd)
     sightings = []
     for i in range(n):
@@ -241,7 +272,33 @@ def make_night(
         doc["site"] = site
     if give_eop:
         doc["eop"] = {"dut1_s": eop[0], "xp_arcsec": eop[1], "yp_arcsec": eop[2]}
-    return Night(doc, lat, lon, h, np.array(diffs), np.array(dras), np.array(dts), ia, ie, azr, elr)
+    out = {}
+    for kind, (slots, j, sep, az_w, el_w) in wrong.items():
+        bad = copy.deepcopy(doc)
+        for slot, a_w, e_w in zip(slots, az_w, el_w, strict=True):
+            bad["sightings"][slot]["azimuth_deg"] = float(np.degrees(a_w) % 360.0)
+            bad["sightings"][slot]["elevation_deg"] = float(np.degrees(e_w))
+        out[kind] = Blunder(bad, int(slots[0]), int(cat.hip[j]), int(cat.hip[idx[slots[0]]]), sep)
+    return Night(doc, lat, lon, h, np.array(diffs), np.array(dras), np.array(dts), ia, ie, azr, elr, out)
+
+
+def _neighbour(cat, idx, mjd, star_slots, kind, sep_deg, seed, where, hip, polaris_slots):
+    """(sighting, catalog row read instead, separation°): a random sighting of ``kind`` and a
+    random neighbour of its planned star ``sep_deg`` away, at least 10° high at that instant."""
+    rng = np.random.default_rng([seed, 7919, len(kind)])  # own stream: the clean night is unchanged
+    slots = np.flatnonzero(star_slots if kind == "star" else polaris_slots)
+    for slot in rng.permutation(slots):
+        p = idx[slot]
+        sep = np.degrees(erfa.seps(cat.ra_rad[p], cat.dec_rad[p], cat.ra_rad, cat.dec_rad))
+        near = np.flatnonzero((sep >= sep_deg[0]) & (sep <= sep_deg[1]) & (cat.parallax_mas > 0)
+                              if hip is None else cat.hip == hip)
+        if near.size:
+            _, el = observe(cat, near, np.full(near.size, mjd[slot]), *where)
+            near = near[el > np.radians(10.0)]
+        if near.size:
+            j = int(rng.choice(near))
+            return int(slot), j, float(sep[j])
+    raise ValueError(f"no neighbour {sep_deg[0]}..{sep_deg[1]}° from any {kind} sighting")
 
 
 def h_pressure(height_m: float) -> float:

@@ -206,26 +206,3 @@ def pointing_seeded_once(server_url: str, api_client: httpx.Client, seeded: Seed
     if server_url not in _POINTING:
         _POINTING[server_url] = seed_pointing_models(api_client, seeded, token)
     return _POINTING[server_url]
-
-
-# --- a reduction with rejected readings (test_review_rejections.py) -------------------------------
-
-
-def store_report_version(server, session_id: int, report: dict, sighting_ids: list[int]) -> int:
-    """Store ``report`` as the session's next reduction version, written straight into the
-    server's SQLite database (as ``POST /sessions/{id}/reduce`` stores one): the review page's
-    rendering of a given report shape (e.g. the top-level ``rejected`` list) is tested without
-    depending on which engine produces it. Returns the version."""
-    from starcal.db import models as m
-    from starcal.db import repo
-    from starcal.db.session import Database
-
-    db = Database(f"sqlite:///{(server.data_dir / 'starcal.sqlite3').resolve()}")
-    try:
-        with db.session() as s:
-            session = s.get(m.ObservationSession, session_id)
-            row = repo.store_reduction(s, None, session, {}, report, sighting_ids)
-            s.commit()
-            return row.version
-    finally:
-        db.dispose()

@@ -3,7 +3,7 @@
 Arc length: |Δ| and σ limits; time angle: RMS limits of ΔA·cosE and ΔE; equal altitude
 (personal equation): the rule set and grade. All nullable: no limit set.
 
-Revision ID: 0004_instrument_limits
+Revision ID: 0006_instrument_limits
 Revises: 0005_deflection
 Create Date: 2026-12-16 00:00:00.000000
 """
@@ -13,7 +13,7 @@ from __future__ import annotations
 import sqlalchemy as sa
 from alembic import op
 
-revision = "0004_instrument_limits"
+revision = "0006_instrument_limits"
 down_revision = "0005_deflection"
 branch_labels = None
 depends_on = None

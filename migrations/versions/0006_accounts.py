@@ -6,7 +6,7 @@ role change and (de)activation bump it, so every earlier token stops working.
 made before this revision keep their account's rights (``account``); new keys default to ``ingest``.
 
 Revision ID: 0006_accounts
-Revises: 0005_deflection
+Revises: 0006_instrument_limits
 Create Date: 2026-12-16 00:00:00.000000
 """
 
@@ -16,7 +16,7 @@ import sqlalchemy as sa
 from alembic import op
 
 revision = "0006_accounts"
-down_revision = "0005_deflection"
+down_revision = "0006_instrument_limits"
 branch_labels = None
 depends_on = None
 

@@ -5,7 +5,7 @@ role change and (de)activation bump it, so every earlier token stops working.
 ``api_keys.scope`` limits what a station key may do within its account's rights; keys
 made before this revision keep their account's rights (``account``); new keys default to ``ingest``.
 
-Revision ID: 0006_accounts
+Revision ID: 0007_accounts
 Revises: 0006_instrument_limits
 Create Date: 2026-12-16 00:00:00.000000
 """
@@ -15,7 +15,7 @@ from __future__ import annotations
 import sqlalchemy as sa
 from alembic import op
 
-revision = "0006_accounts"
+revision = "0007_accounts"
 down_revision = "0006_instrument_limits"
 branch_labels = None
 depends_on = None

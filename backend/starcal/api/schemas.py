@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import math
+import re
 from datetime import date, datetime
 from typing import Annotated, Any, Literal
 
@@ -10,7 +11,7 @@ from fastapi import Path, Query
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
-from ..exchange import EopIn, SiteIn
+from ..exchange import CalendarDate, EopIn, SiteIn, UtcInstant
 
 Role = Literal["observer", "supervisor", "admin"]
 Method = Literal["arc_length", "time_angle", "equal_altitude"]
@@ -85,7 +86,11 @@ def _first_problem(value: Any, path: str) -> tuple[str, str] | None:
 
 
 class Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, str_strip_whitespace=True)
+    """Request bodies: unknown fields refused, strict types (``true`` and ``"12.3"`` are not
+    numbers), instants and dates as ISO 8601 text (:data:`UtcInstant`, :data:`CalendarDate`)."""
+
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False, str_strip_whitespace=True,
+                              strict=True)
 
     @model_validator(mode="before")
     @classmethod
@@ -138,10 +143,21 @@ class UserPatch(Strict):
     active: bool | None = None
 
 
+class PasswordChange(Strict):
+    current_password: str = Field(min_length=1, max_length=200)
+    new_password: str = Field(min_length=8, max_length=200)
+
+
+KeyScope = Literal["ingest", "read", "account"]
+
+
 class ApiKeyCreate(Strict):
     name: str = Field(min_length=1, max_length=100, description="What the key is for (station name)")
     user_id: int | None = Field(default=None, ge=1, le=MAX_ID,
-                                description="Account the key acts as; default: you")
+                                description="Account the key acts as; default: you (admins only "
+                                "may name another account)")
+    scope: KeyScope = Field(default="ingest", description="ingest: plans, catalogs and sightings "
+                            "in its own sessions; read: read only; account: all the account may do")
 
 
 class ApiKeyOut(Out):
@@ -152,6 +168,7 @@ class ApiKeyOut(Out):
     created_at: datetime
     last_used_at: datetime | None
     revoked_at: datetime | None
+    scope: KeyScope
 
 
 class ApiKeyCreated(ApiKeyOut):
@@ -161,7 +178,43 @@ class ApiKeyCreated(ApiKeyOut):
 # --- reference data ---------------------------------------------------------------------
 
 
-class InstrumentIn(Strict):
+#: an instrument limit in arcseconds: positive, at most a degree
+ArcsecLimit = Annotated[float, Field(gt=0, le=3600)] | None
+#: instrument fields that hold its specification (null: no limit set)
+INSTRUMENT_LIMIT_FIELDS = ("arc_pointing_error_max_arcsec", "arc_sigma_max_arcsec",
+                           "ta_daz_cos_el_rms_max_arcsec", "ta_del_rms_max_arcsec", "pe_rule_set", "pe_grade")
+
+
+class InstrumentLimits(Strict):
+    """The instrument's own specification per method, judged by history's "in specification"."""
+
+    arc_pointing_error_max_arcsec: ArcsecLimit = Field(
+        default=None, description="Arc length: |Δ| (pointing error) at most this")
+    arc_sigma_max_arcsec: ArcsecLimit = Field(
+        default=None, description="Arc length: σ of the pair residuals at most this")
+    ta_daz_cos_el_rms_max_arcsec: ArcsecLimit = Field(
+        default=None, description="Time angle: RMS of ΔA·cosE about zero at most this")
+    ta_del_rms_max_arcsec: ArcsecLimit = Field(
+        default=None, description="Time angle: RMS of ΔE about zero at most this")
+    pe_rule_set: str | None = Field(default=None, min_length=1, max_length=100,
+                                    description="Equal altitude: the rule set (e.g. GB/T 17943-2000)")
+    pe_grade: Literal[1, 2] | None = Field(default=None, description="Equal altitude: the rule set's grade")
+
+    @field_validator("pe_rule_set")
+    @classmethod
+    def _known_rule_set(cls, v: str | None) -> str | None:
+        if v is None:
+            return v
+        from ..standards import list_rule_sets
+
+        names = sorted({r["name"] for r in list_rule_sets()})
+        for name in names:
+            if name.lower() == v.lower():
+                return name
+        raise ValueError(f"unknown rule set {v!r}; known: {', '.join(names)}")
+
+
+class InstrumentIn(InstrumentLimits):
     kind: InstrumentKind
     serial: str = Field(min_length=1, max_length=100)
     model: str = Field(default="", max_length=200)
@@ -169,7 +222,9 @@ class InstrumentIn(Strict):
     notes: str = Field(default="", max_length=5000)
 
 
-class InstrumentPatch(Strict):
+class InstrumentPatch(InstrumentLimits):
+    """Changed fields; a limit sent as null is cleared."""
+
     kind: InstrumentKind | None = None
     model: str | None = Field(default=None, max_length=200)
     owner: str | None = Field(default=None, max_length=200)
@@ -184,6 +239,12 @@ class InstrumentOut(Out):
     owner: str
     notes: str
     created_at: datetime
+    arc_pointing_error_max_arcsec: float | None = None
+    arc_sigma_max_arcsec: float | None = None
+    ta_daz_cos_el_rms_max_arcsec: float | None = None
+    ta_del_rms_max_arcsec: float | None = None
+    pe_rule_set: str | None = None
+    pe_grade: int | None = None
 
 
 class SiteCreate(Strict):
@@ -281,8 +342,8 @@ class CampaignCreate(Strict):
     observer_id: int | None = Field(default=None, ge=1, le=MAX_ID)
     instrument_id: int | None = Field(default=None, ge=1, le=MAX_ID)
     base_point_id: int | None = Field(default=None, ge=1, le=MAX_ID)
-    starts_on: date | None = None
-    ends_on: date | None = None
+    starts_on: CalendarDate | None = None
+    ends_on: CalendarDate | None = None
     notes: str = Field(default="", max_length=5000)
 
 
@@ -291,8 +352,8 @@ class CampaignPatch(Strict):
     observer_id: int | None = Field(default=None, ge=1, le=MAX_ID)
     instrument_id: int | None = Field(default=None, ge=1, le=MAX_ID)
     base_point_id: int | None = Field(default=None, ge=1, le=MAX_ID)
-    starts_on: date | None = None
-    ends_on: date | None = None
+    starts_on: CalendarDate | None = None
+    ends_on: CalendarDate | None = None
     notes: str | None = Field(default=None, max_length=5000)
 
 
@@ -345,10 +406,21 @@ class StarOut(Out):
     epoch_jd_tt: float
 
 
+_PLAIN_FILE_NAME = re.compile(r"[A-Za-z0-9_][A-Za-z0-9_.-]*")
+
+
 class EopUploadIn(Strict):
     model_config = ConfigDict(extra="forbid", allow_inf_nan=False, str_strip_whitespace=False)  # fixed width
     filename: str = Field(default="finals2000A.data", min_length=1, max_length=200)
     content: str = Field(min_length=1, description="IERS finals2000A or Bulletin A text")
+
+    @field_validator("filename")
+    @classmethod
+    def _plain_name(cls, value: str) -> str:
+        if not _PLAIN_FILE_NAME.fullmatch(value):
+            raise ValueError("give a plain file name such as finals2000A.data (letters, digits, "
+                             "'.', '_', '-'; no path, not starting with '.')")
+        return value
 
 
 class EopUploadOut(Out):
@@ -384,7 +456,7 @@ class _SessionFields(Strict):
     relative_humidity: float | None = Field(default=None, ge=0, le=1)
     wavelength_um: float | None = Field(default=None, ge=0.3, le=30)
     notes: str | None = Field(default=None, max_length=5000)
-    started_at: datetime | None = None
+    started_at: UtcInstant | None = None
 
     @field_validator("started_at")
     @classmethod

@@ -23,7 +23,8 @@ from .. import __version__
 from ..errors import InputError
 
 #: command modules (starcal.cli.<name>), each defining ``register(subparsers)``
-COMMANDS = ("serve", "observe", "eop", "catalog", "reduce", "pointing", "personal_equation", "backup")
+COMMANDS = ("serve", "observe", "eop", "catalog", "reduce", "pointing", "personal_equation", "backup",
+            "user")
 
 
 class _Parser(argparse.ArgumentParser):

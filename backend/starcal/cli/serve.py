@@ -69,6 +69,15 @@ def register(sub) -> None:
     p.set_defaults(func=run)
 
 
+def proxy_options(settings) -> dict:
+    """uvicorn's proxy options: X-Forwarded-* are read only from the proxies named in
+    STARCAL_FORWARDED_ALLOW_IPS (default none: the client address is the peer's)."""
+    trusted = settings.forwarded_allow_ips.strip()
+    if not trusted:
+        return {"proxy_headers": False}
+    return {"proxy_headers": True, "forwarded_allow_ips": trusted}
+
+
 def log_startup_facts(settings, database) -> None:
     """Version, database, catalog and Earth-orientation source, at info, once per start."""
     from astropy.time import Time
@@ -139,7 +148,7 @@ def run(args: argparse.Namespace) -> int:
     print(f"starcal: serving http://{host}:{port}/ (API docs at /docs) on {url_db}", flush=True)
     # log_config=None: uvicorn's records go through StarCal's handler (text or JSON, request id)
     common = {"host": host, "port": port, "log_level": settings.log_level.strip().lower(),
-              "log_config": None, "proxy_headers": True, "forwarded_allow_ips": "*"}
+              "log_config": None, **proxy_options(settings)}
     if args.workers > 1:  # each worker builds the app from the same environment
         uvicorn.run("starcal.cli.serve:app_factory", factory=True, workers=args.workers, **common)
     else:

@@ -14,7 +14,8 @@ import sys
 from ..errors import InputError
 
 #: command modules (starcal.cli.<name>), each defining ``register(subparsers)``
-COMMANDS = ("serve", "observe", "eop", "catalog", "reduce", "pointing", "personal_equation", "backup")
+COMMANDS = ("serve", "observe", "eop", "catalog", "reduce", "pointing", "personal_equation", "backup",
+            "push")
 
 
 class _Parser(argparse.ArgumentParser):

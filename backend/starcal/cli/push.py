@@ -124,7 +124,12 @@ def run(args: argparse.Namespace) -> int:
             try:
                 result = spool.drain(client, args.batch)
             except Refused as exc:
-                raise _refused(exc, "sightings") from None
+                err = _refused(exc, "sightings")
+                if out.get("created_session"):
+                    err.problems.append(Problem("--create-session", f"session {out['session_id']} was "
+                                                "created and holds none of them: fix the file, then push "
+                                                f"it with --session {out['session_id']}"))
+                raise err from None
     finally:
         client.close()
     out.update(result.to_dict())

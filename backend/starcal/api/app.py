@@ -35,7 +35,7 @@ ROUTERS = (
     "health", "auth", "sessions", "reductions", "catalogs", "instruments", "sites", "eop",
     "campaigns", "audit", "pointing", "pointing_models",
     "planner",
-    "history", "review", "exports",
+    "history", "review", "exports", "tpoint_export",
 )
 
 REPO = Path(__file__).resolve().parents[3]

@@ -3,7 +3,8 @@
 ``fit FILE`` takes a TPOINT ALTAZ file or a time-angle exchange document (JSON) and prints
 the terms, their errors, correlations, sky RMS and the residuals before and after the fit.
 ``correct FILE --model M`` prints the exchange document with its readings corrected by a
-stored model (a fit report, or a JSON object {term: arcsec}).
+stored model (a fit report, or a JSON object {term: arcsec}). ``export SESSION --tpoint``
+writes a stored time-angle session as a TPOINT file (:mod:`.pointing_export`).
 """
 
 from __future__ import annotations
@@ -53,7 +54,7 @@ def _fixed(text: str) -> dict[str, float]:
 
 
 def register(sub) -> None:
-    p = sub.add_parser("pointing", help="pointing models (TPOINT terms): fit, correct readings")
+    p = sub.add_parser("pointing", help="pointing models (TPOINT terms): fit, correct readings, export")
     psub = p.add_subparsers(dest="pointing_command", required=True)
     f = psub.add_parser("fit", help="fit a TPOINT ALTAZ file or a time-angle session")
     f.add_argument("file", help="TPOINT ALTAZ file, or exchange JSON (method time_angle); '-' for stdin")
@@ -80,6 +81,9 @@ def register(sub) -> None:
                    help="JSON: a `pointing fit --json` report or an object {term: arcsec}")
     c.add_argument("--json", action="store_true", help="(the output is always JSON)")
     c.set_defaults(func=run_correct)
+    from .pointing_export import add_parser
+
+    add_parser(psub)
 
 
 def _read(name: str, what: str = "FILE") -> str:

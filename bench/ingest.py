@@ -4,7 +4,12 @@
    against the naive way (one sighting per request) as a ratio;
 2. single-sighting POST latency with 20 concurrent clients: p50 and p99 (goal p99 < 50 ms).
 
-Run:  .venv/bin/python bench/ingest.py [--engines sqlite,postgresql] [--n 10000]
+Frames mode (``--frames``): station frames at station rates, 50,000 frames in batches of
+10,000 per request (goal ≥ 20,000 frames/s on PostgreSQL, ≥ 10,000/s on SQLite), against
+batches of 100 as a ratio, and the same frames through the station client's spool
+(``starcal.client``: spooled locally, then drained), each checked stored exactly once.
+
+Run:  .venv/bin/python bench/ingest.py [--engines sqlite,postgresql] [--n 10000] [--frames]
 PostgreSQL comes from STARCAL_TEST_DATABASE_URL (default the local `test` database); each
 run uses a scratch schema (or SQLite file) that is dropped afterwards.
 """
@@ -178,6 +183,89 @@ def run_engine(kind: str, n: int, batch: int, clients: int, per_client: int, rat
     }
 
 
+def frame(tag: str, k: int) -> dict:
+    """Frame k of a 50 Hz stream (20 ms apart), as a phototheodolite's tracker sends them."""
+    t_ms = k * 20
+    return {"target": ("Polaris", "Vega")[k // 1000 % 2],
+            "utc": f"2024-05-01T{20 + t_ms // 3_600_000:02d}:{t_ms // 60_000 % 60:02d}:"
+                   f"{t_ms // 1000 % 60:02d}.{t_ms % 1000:03d}Z",
+            "azimuth_deg": 10.0 + k * 1e-5, "elevation_deg": 40.0 + (k % 50) * 1e-4,
+            "temperature_c": 5.0, "pressure_hpa": 990.0, "client_id": f"{tag}-{k}"}
+
+
+def run_frames(kind: str, n: int, batch: int) -> dict:
+    """Frames/s in batches of ``batch``, of 100 (the naive rate), and through the spool."""
+    from starcal.client import Station
+
+    with tempfile.TemporaryDirectory() as tmp, scratch_database(kind, Path(tmp)) as url:
+        proc, base = start_server(url, Path(tmp) / "data")
+        try:
+            token = httpx.post(f"{base}/api/v1/auth/token",
+                               data={"username": "admin", "password": ADMIN_PASSWORD}).json()["access_token"]
+            headers = {"Authorization": f"Bearer {token}"}
+            with httpx.Client(headers=headers, timeout=300) as http:
+                warm = new_session(http, base, "warm-up")
+                http.post(f"{base}/api/v1/sessions/{warm}/sightings",
+                          json=[frame("w", k) for k in range(batch)]).raise_for_status()
+                rates = {}
+                for label, size, count in (("big", batch, n), ("naive", 100, max(n // 10, 1000))):
+                    sid = new_session(http, base, f"frames {label}")
+                    rows = [frame(label, k) for k in range(count)]
+                    cpu0, t0 = cpu_s(proc.pid), time.perf_counter()
+                    for start in range(0, count, size):
+                        r = http.post(f"{base}/api/v1/sessions/{sid}/sightings",
+                                      json=rows[start:start + size])
+                        assert r.status_code == 201, r.text
+                    wall, cpu = time.perf_counter() - t0, cpu_s(proc.pid) - cpu0
+                    stored = http.get(f"{base}/api/v1/sessions/{sid}").json()["n_sightings"]
+                    assert stored == count, (stored, count)
+                    rates[label] = (count / wall, count / cpu if cpu > 0 else float("nan"))
+                user = http.post(f"{base}/api/v1/users", json={
+                    "username": "station", "password": "station-pass-1", "role": "observer"}).json()
+                key = http.post(f"{base}/api/v1/api-keys", json={"name": "bench",
+                                                                 "user_id": user["id"]}).json()["key"]
+                sid = http.post(f"{base}/api/v1/sessions", json={"method": "time_angle"},
+                                headers={"X-API-Key": key}).json()["id"]
+            t0 = time.perf_counter()
+            with Station(base, key, station="bench", spool=Path(tmp) / "bench.spool") as st:
+                for start in range(0, n, 500):  # the station spools 500 frames (10 s at 50 Hz) at a time
+                    st.add(sid, [(k, {kk: v for kk, v in frame("s", k).items() if kk != "client_id"})
+                                 for k in range(start, start + 500)])
+                spooled = time.perf_counter() - t0
+                res = st.flush(batch=batch)
+            spool_wall = time.perf_counter() - t0
+            assert res.sent == res.stored_now == n and res.pending == 0, res
+        finally:
+            proc.terminate()
+            try:
+                proc.wait(15)
+            except subprocess.TimeoutExpired:
+                proc.kill()
+    return {"engine": kind, "frames": n, "batch": batch,
+            "frames_per_s": rates["big"][0], "frames_per_server_cpu_s": rates["big"][1],
+            "naive_batch100_frames_per_s": rates["naive"][0], "ratio": rates["big"][0] / rates["naive"][0],
+            "spool_add_frames_per_s": n / spooled, "through_spool_frames_per_s": n / spool_wall}
+
+
+def main_frames(args) -> int:
+    results = []
+    for kind in args.engines.split(","):
+        if kind == "postgresql" and (problem := postgres_problem()):
+            print(f"postgresql: {problem}", file=sys.stderr)
+            return 1
+        results.append(run_frames(kind, args.n, args.batch))
+    print(f"frames in batches of {args.batch} (goals: >= 20000/s PostgreSQL, >= 10000/s SQLite); "
+          f"load average {os.getloadavg()[0]:.1f}")
+    print(f"{'engine':<11} {'frames/s':>9} {'/cpu-s':>8} {'batch100/s':>11} {'ratio':>6} "
+          f"{'spool add/s':>12} {'via spool/s':>12}")
+    for r in results:
+        print(f"{r['engine']:<11} {r['frames_per_s']:>9.0f} {r['frames_per_server_cpu_s']:>8.0f} "
+              f"{r['naive_batch100_frames_per_s']:>11.0f} {r['ratio']:>6.2f} "
+              f"{r['spool_add_frames_per_s']:>12.0f} {r['through_spool_frames_per_s']:>12.0f}")
+    print(json.dumps(results))
+    return 0
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--engines", default="sqlite,postgresql")
@@ -188,7 +276,13 @@ def main() -> int:
     ap.add_argument("--workers", type=int, default=1, help="server processes (starcal serve --workers)")
     ap.add_argument("--rate", type=float, default=5.0,
                     help="paced phase: sightings per second per client (default 5)")
+    ap.add_argument("--frames", action="store_true",
+                    help="frames mode: --n frames (default 50000) in batches of --batch (default 10000)")
     args = ap.parse_args()
+    if args.frames:
+        args.n = 50_000 if args.n == 10_000 else args.n
+        args.batch = 10_000 if args.batch == 100 else args.batch
+        return main_frames(args)
     results = []
     for kind in args.engines.split(","):
         if kind == "postgresql" and (problem := postgres_problem()):

@@ -68,6 +68,26 @@ class SightingIn(_Strict):
     client_id: str | None = Field(default=None, max_length=64, description="Client UUID")
     excluded: bool = Field(default=False, description="Excluded from the reduction (flag)")
     exclusion_reason: str | None = Field(default=None, max_length=500)
+    # the tracker's miss distance (脱靶量), camera frame; see starcal.astro.miss_distance
+    miss_x_arcsec: float | None = Field(default=None, ge=-36000, le=36000,
+                                        description="Star image right of the boresight, arcsec (camera x)")
+    miss_y_arcsec: float | None = Field(default=None, ge=-36000, le=36000, validate_default=True,
+                                        description="Star image above the boresight, arcsec (camera y)")
+    miss_x_px: float | None = Field(default=None, ge=-1e6, le=1e6,
+                                    description="Camera x offset, pixels (× plate_scale_arcsec_per_px)")
+    miss_y_px: float | None = Field(default=None, ge=-1e6, le=1e6, validate_default=True,
+                                    description="Camera y offset in pixels")
+
+    @field_validator("miss_y_arcsec", "miss_y_px")
+    @classmethod
+    def _miss_pairs(cls, value: float | None, info) -> float | None:
+        unit = info.field_name.removeprefix("miss_y_")
+        if (info.data.get(f"miss_x_{unit}") is None) != (value is None):
+            raise ValueError(f"give miss_x_{unit} and miss_y_{unit} together (the star image's "
+                             "offset from the boresight in the camera frame)")
+        if unit == "px" and value is not None and info.data.get("miss_x_arcsec") is not None:
+            raise ValueError("give the miss distance in arcsec or in pixels, not both")
+        return value
 
     @field_validator("utc")
     @classmethod
@@ -79,6 +99,18 @@ class SightingIn(_Strict):
         return value.astimezone(UTC)
 
 
+class CameraIn(_Strict):
+    """The instrument's tracking camera, for sightings that carry a miss distance."""
+
+    rotation_deg: float = Field(ge=-360, le=360, description="Camera x axis from the direction of "
+                                "increasing azimuth, counter-clockwise looking out along the boresight")
+    plate_scale_arcsec_per_px: float | None = Field(default=None, gt=0, le=3600)
+    field_of_view_x_arcsec: float | None = Field(default=None, gt=0, le=648000,
+                                                 description="Full width of the field along camera x")
+    field_of_view_y_arcsec: float | None = Field(default=None, gt=0, le=648000,
+                                                 description="Full height of the field along camera y")
+
+
 class Document(_Strict):
     format: Literal["starcal-observations/1"] = FORMAT
     method: Method
@@ -86,6 +118,7 @@ class Document(_Strict):
     known_longitude_deg: float | None = Field(default=None, ge=-180, le=360)
     known_latitude_deg: float | None = Field(default=None, ge=-90, le=90)
     eop: EopIn | None = None
+    camera: CameraIn | None = None
     options: dict[str, Any] = Field(default_factory=dict)
     sightings: list[SightingIn] = Field(min_length=1, max_length=100_000)
     # filled by a lenient parse (parse_document(..., skip_bad=True)); not part of the format

@@ -23,6 +23,7 @@ from ..astro.refraction import (
 from ..astro.stars import default_catalog, resolve_targets
 from ..errors import InputError, Problem
 from ..exchange import Document, SightingIn
+from .miss_distance import corrected_readings_deg
 
 #: Readings below this elevation are refused: refraction is too uncertain there.
 MIN_ELEVATION_DEG = 5.0
@@ -55,6 +56,7 @@ class Readings:
     utc: Time | None
     eo: eop_mod.EarthOrientation | None
     notes: list[str] = field(default_factory=list)
+    miss_distance: dict | None = None  # how the readings were corrected by the tracker's offsets
 
 
 def eop_override(doc: Document) -> eop_mod.EopOverride | None:
@@ -140,7 +142,8 @@ def prepare(
     if problems:
         raise InputError.collect(problems)
     meteo, notes = meteo_for(doc, rows)
-    el_obs = np.radians([s.elevation_deg for s in rows])
+    az_deg, el_deg, miss = corrected_readings_deg(doc, rows, index)  # the tracker's miss distance
+    el_obs = np.radians(el_deg)
     el = unrefract_rad(el_obs, meteo)
     utc = times_of(rows, index, need_utc)
     eo = eop_mod.earth_orientation(utc, eop_override(doc), ctx.eop_dir) if utc is not None else None
@@ -148,7 +151,7 @@ def prepare(
         index=index,
         targets=targets,
         stars=stars,
-        azimuth_rad=np.radians([s.azimuth_deg for s in rows]) % (2 * np.pi),
+        azimuth_rad=np.radians(az_deg) % (2 * np.pi),
         elevation_obs_rad=el_obs,
         elevation_rad=el,
         refraction_rad=el_obs - el,
@@ -156,6 +159,7 @@ def prepare(
         utc=utc,
         eo=eo,
         notes=notes,
+        miss_distance=miss,
     )
 
 
@@ -173,5 +177,7 @@ def provenance(ctx: ReductionContext, readings: Readings, **extra) -> dict:
             "notes": list(readings.notes),
         },
     }
+    if readings.miss_distance is not None:
+        out["miss_distance"] = readings.miss_distance
     out.update(extra)
     return out

@@ -10,7 +10,7 @@ from fastapi import Path, Query
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
-from ..exchange import EopIn, SiteIn
+from ..exchange import CameraIn, EopIn, SiteIn
 
 Role = Literal["observer", "supervisor", "admin"]
 Method = Literal["arc_length", "time_angle", "equal_altitude"]
@@ -167,6 +167,8 @@ class InstrumentIn(Strict):
     model: str = Field(default="", max_length=200)
     owner: str = Field(default="", max_length=200)
     notes: str = Field(default="", max_length=5000)
+    camera: CameraIn | None = Field(default=None, description="Tracking camera, for miss distances "
+                                    "(docs/station_software.md)")
 
 
 class InstrumentPatch(Strict):
@@ -174,6 +176,7 @@ class InstrumentPatch(Strict):
     model: str | None = Field(default=None, max_length=200)
     owner: str | None = Field(default=None, max_length=200)
     notes: str | None = Field(default=None, max_length=5000)
+    camera: CameraIn | None = None
 
 
 class InstrumentOut(Out):
@@ -183,6 +186,7 @@ class InstrumentOut(Out):
     model: str
     owner: str
     notes: str
+    camera: dict[str, Any] | None = None
     created_at: datetime
 
 

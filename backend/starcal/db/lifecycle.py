@@ -22,6 +22,7 @@ from sqlalchemy.orm import Session
 from . import models as m
 from .base import utcnow
 from .eop_store import active_upload, upload_ref
+from .repo import instrument_camera
 
 _SITE_FIELDS = ("name", "latitude_deg", "longitude_deg", "height_m", "approximate")
 _BASE_POINT_FIELDS = ("name", "latitude_deg", "longitude_deg", "height_m", "sigma_latitude_arcsec",
@@ -65,6 +66,7 @@ def capture_context(db: Session, s: m.ObservationSession, changes: dict[str, Any
         "eop": field("eop"),
         "eop_upload": upload_ref(upload),
         "options": dict(field("options") or {}),
+        "camera": instrument_camera(db, field("instrument_id")),
     }
 
 

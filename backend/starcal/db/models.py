@@ -86,6 +86,8 @@ class Instrument(Base):
     serial: Mapped[str] = mapped_column(String(100), unique=True)
     owner: Mapped[str] = mapped_column(String(200), default="")
     notes: Mapped[str] = mapped_column(Text, default="")
+    # the tracking camera, for miss distances: {rotation_deg, plate_scale_arcsec_per_px, field_of_view_*}
+    camera: Mapped[dict | None] = mapped_column(JSON, nullable=True)
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utcnow)
 
 

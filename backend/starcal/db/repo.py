@@ -350,6 +350,12 @@ def _known_from_base_point(doc: dict[str, Any], bp: dict[str, Any]) -> None:
         doc["site"].setdefault("deflection_eta_arcsec", bp["deflection_eta_arcsec"])
 
 
+def instrument_camera(db: Session, instrument_id: int | None) -> dict | None:
+    """The instrument's tracking camera (for miss distances), None without one."""
+    row = db.get(m.Instrument, instrument_id) if instrument_id is not None else None
+    return dict(row.camera) if row is not None and row.camera else None
+
+
 def session_document(db: Session, session: m.ObservationSession,
                      sightings: Sequence[m.Sighting], options: dict | None = None) -> dict:
     """The exchange document (docs/design.md §4) of a stored session: what ``reduce`` is given.
@@ -358,7 +364,8 @@ def session_document(db: Session, session: m.ObservationSession,
     vertical goes into the site block (``site.deflection_*``), where the reduction reads it.
     Each sighting is its stored raw JSON with the exclusion flag of the row; the session's
     default meteo fills readings that carry none. A submitted or approved session's site,
-    base point, EOP override and options come from the context frozen at submission
+    base point, EOP override, options and the instrument's camera (``camera``, for miss
+    distances) come from the context frozen at submission
     (``frozen_context``), not from the register as it is now.
     """
     doc: dict[str, Any] = {"format": "starcal-observations/1", "method": session.method}
@@ -388,6 +395,9 @@ def session_document(db: Session, session: m.ObservationSession,
         if session.eop:
             doc["eop"] = dict(session.eop)
         doc["options"] = {**(session.options or {}), **(options or {})}
+    camera = frozen.get("camera") if frozen else instrument_camera(db, session.instrument_id)
+    if camera:
+        doc["camera"] = dict(camera)  # the instrument's tracking camera, for miss distances
     defaults = {k: getattr(session, k) for k in
                 ("temperature_c", "pressure_hpa", "relative_humidity", "wavelength_um")}
     rows = []

@@ -144,3 +144,30 @@ def test_bad_miss_distances_are_refused_by_name(offset_session, change, field):
     with pytest.raises(InputError) as exc:
         reduce_document(parse_document(doc), ReductionContext())
     assert exc.value.problems[0].field == field, exc.value.problems
+
+
+def test_arc_length_night_with_misses_equals_the_night_on_the_cross():
+    """The readings of an arc-length night moved off the stars by known camera offsets (the
+    tracker reporting them) reduce to the same pairs as the readings on the cross."""
+    from generators.arc_truth import make_night
+
+    clean = make_night(5, options={"pairing": "preceding"}).doc
+    moved = json.loads(json.dumps(clean))
+    n = len(moved["sightings"])
+    x_as, y_as = RNG.uniform(-400, 400, n), RNG.uniform(-300, 300, n)
+    xi, eta = camera_to_horizontal(x_as / ARCSEC_PER_RAD, y_as / ARCSEC_PER_RAD, np.radians(112.0))
+    az = np.radians([s["azimuth_deg"] for s in moved["sightings"]])
+    el = np.radians([s["elevation_deg"] for s in moved["sightings"]])
+    bore_az, bore_el, _, _, n_solutions = erfa.ufunc.tpors(xi, eta, az, el)
+    assert (n_solutions >= 1).all()
+    for k, s in enumerate(moved["sightings"]):
+        s.update(azimuth_deg=float(np.degrees(bore_az[k]) % 360), elevation_deg=float(np.degrees(bore_el[k])),
+                 miss_x_arcsec=float(x_as[k]), miss_y_arcsec=float(y_as[k]))
+    moved["camera"] = {"rotation_deg": 112.0}
+    a = reduce_document(parse_document(clean), ReductionContext())
+    b = reduce_document(parse_document(moved), ReductionContext())
+    assert b["provenance"]["miss_distance"]["applied"] == n
+    d_a = np.array([p["d_minus_k_arcsec"] for p in a["pairs"]])
+    d_b = np.array([p["d_minus_k_arcsec"] for p in b["pairs"]])
+    assert d_a.size >= 10 and np.abs(d_a - d_b).max() < 1e-5
+    assert b["pointing_error_arcsec"] == pytest.approx(a["pointing_error_arcsec"], abs=1e-5)

@@ -54,7 +54,7 @@ def test_offset_matches_rotation_matrices_at_every_elevation():
 
 
 def test_small_angle_shortcut_fails_near_the_zenith():
-    """dA = ξ / cos E, dE = η for a 67″ miss: 0.02″ off at 45°, 7″ at 89.9°, 54″ at 89.99°."""
+    """dA = ξ / cos E, dE = η for a 67″ miss: 0.01″ off at 45°, 7″ at 89.9°, 54″ at 89.99°."""
     xi, eta = np.radians(60 / 3600), np.radians(30 / 3600)
     for el_deg, lo, hi in ((45.0, 0.0, 0.05), (89.9, 5.0, 10.0), (89.99, 40.0, 100.0)):
         az, el = np.radians(120.0), np.radians(el_deg)

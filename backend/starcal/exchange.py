@@ -65,6 +65,8 @@ class SightingIn(_Strict):
     )
     group: str | None = Field(default=None, max_length=32, description="Equal-altitude group")
     pair: str | None = Field(default=None, max_length=32, description="Explicit arc pair label")
+    burst: str | None = Field(default=None, min_length=1, max_length=32,
+                              description="Frames of one star sharing this label are screened together")
     client_id: str | None = Field(default=None, max_length=64, description="Client UUID")
     excluded: bool = Field(default=False, description="Excluded from the reduction (flag)")
     exclusion_reason: str | None = Field(default=None, max_length=500)

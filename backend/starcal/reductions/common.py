@@ -23,6 +23,7 @@ from ..astro.refraction import (
 from ..astro.stars import default_catalog, resolve_targets
 from ..errors import InputError, Problem
 from ..exchange import Document, SightingIn
+from .bursts import screen_document
 from .miss_distance import corrected_readings_deg
 
 #: Readings below this elevation are refused: refraction is too uncertain there.
@@ -57,6 +58,7 @@ class Readings:
     eo: eop_mod.EarthOrientation | None
     notes: list[str] = field(default_factory=list)
     miss_distance: dict | None = None  # how the readings were corrected by the tracker's offsets
+    bursts: dict | None = None  # frame bursts: per-burst mean, scatter, count, rejected frames
 
 
 def eop_override(doc: Document) -> eop_mod.EopOverride | None:
@@ -122,6 +124,9 @@ def prepare(
     if index.size == 0:
         raise InputError("every sighting is excluded: nothing to reduce", "sightings")
     rows = [doc.sightings[i] for i in index]
+    keep, bursts = screen_document(doc, rows, index, *corrected_readings_deg(doc, rows, index)[:2])
+    if not keep.all():  # frames rejected within their burst
+        index, rows = index[keep], [r for r, k in zip(rows, keep, strict=True) if k]
     problems = [
         Problem(f"sightings[{i}].elevation_deg",
                 f"{s.elevation_deg:g}° is below {MIN_ELEVATION_DEG:g}°: refraction is too "
@@ -160,6 +165,7 @@ def prepare(
         eo=eo,
         notes=notes,
         miss_distance=miss,
+        bursts=bursts,
     )
 
 
@@ -179,5 +185,7 @@ def provenance(ctx: ReductionContext, readings: Readings, **extra) -> dict:
     }
     if readings.miss_distance is not None:
         out["miss_distance"] = readings.miss_distance
+    if readings.bursts is not None:
+        out["bursts"] = readings.bursts
     out.update(extra)
     return out

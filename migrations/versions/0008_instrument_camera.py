@@ -5,8 +5,8 @@ camera (``rotation_deg``, ``plate_scale_arcsec_per_px``, ``field_of_view_x_arcse
 ``field_of_view_y_arcsec``) turns it into the star's direction. Existing instruments have
 none.
 
-Revision ID: 0006_instrument_camera
-Revises: 0005_deflection
+Revision ID: 0008_instrument_camera
+Revises: 0007_accounts
 Create Date: 2026-12-16 00:00:00.000000
 """
 
@@ -15,8 +15,8 @@ from __future__ import annotations
 import sqlalchemy as sa
 from alembic import op
 
-revision = "0006_instrument_camera"
-down_revision = "0005_deflection"
+revision = "0008_instrument_camera"
+down_revision = "0007_accounts"
 branch_labels = None
 depends_on = None
 

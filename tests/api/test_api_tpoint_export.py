@@ -80,8 +80,9 @@ def test_cli_export_from_the_database(api, stored, tmp_path, monkeypatch, capsys
 
 def test_cli_export_from_the_server(api, stored, monkeypatch, capsys):
     sid, az, el = stored
-    key = api.client.post("/api/v1/api-keys", headers=api.h("supervisor"), json={
-        "name": f"export {uuid.uuid4().hex[:6]}", "user_id": api.users["observer"]}).json()["key"]
+    key = api.client.post("/api/v1/api-keys", headers=api.h("admin"), json={
+        "name": f"export {uuid.uuid4().hex[:6]}", "user_id": api.users["observer"],
+        "scope": "read"}).json()["key"]
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]

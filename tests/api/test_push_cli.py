@@ -43,7 +43,7 @@ def live(api):
 def key(api, monkeypatch) -> str:
     r = api.client.post("/api/v1/api-keys", json={"name": f"push {uuid.uuid4().hex[:6]}",
                                                    "user_id": api.users["observer"]},
-                        headers=api.h("supervisor"))
+                        headers=api.h("admin"))  # admins make keys for other accounts
     monkeypatch.setenv("STARCAL_API_KEY", r.json()["key"])
     return r.json()["key"]
 

@@ -48,7 +48,7 @@ def test_backoff_schedule():
 def _key(api) -> str:
     r = api.client.post("/api/v1/api-keys", json={"name": f"station {uuid.uuid4().hex[:6]}",
                                                    "user_id": api.users["observer"]},
-                        headers=api.h("supervisor"))
+                        headers=api.h("admin"))  # admins make keys for other accounts
     assert r.status_code == 201, r.text
     return r.json()["key"]
 

@@ -124,8 +124,9 @@ def prepare(
     if index.size == 0:
         raise InputError("every sighting is excluded: nothing to reduce", "sightings")
     rows = [doc.sightings[i] for i in index]
-    keep, bursts = screen_document(doc, rows, index, *corrected_readings_deg(doc, rows, index)[:2])
-    if not keep.all():  # frames rejected within their burst
+    bursts = None
+    if any(s.burst is not None for s in rows):  # frame bursts: outlying frames rejected first
+        keep, bursts = screen_document(doc, rows, index, *corrected_readings_deg(doc, rows, index)[:2])
         index, rows = index[keep], [r for r, k in zip(rows, keep, strict=True) if k]
     problems = [
         Problem(f"sightings[{i}].elevation_deg",

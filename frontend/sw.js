@@ -3,11 +3,12 @@
 // Strategy: network first (fresh when the server answers), the cached copy when it does not.
 // Sightings never pass through here: they wait in the IndexedDB outbox (js/outbox.js).
 
-const CACHE = "starcal-field-v1";
+const CACHE = "starcal-field-v2";
 const SHELL = [
   "/", "/index.html", "/i18n.js", "/css/field.css", "/manifest.webmanifest", "/icon.svg",
   "/js/app.js", "/js/api.js", "/js/angles.js", "/js/clock.js", "/js/outbox.js", "/js/sync.js",
   "/js/state.js", "/js/ui.js", "/js/plan.js", "/js/observe.js", "/js/sessions.js", "/js/arcmath.js",
+  "/js/loop_messages.js", "/js/submit.js", "/js/sessionlist.js",
 ];
 const CACHED_API = ["/api/v1/planner", "/api/v1/instruments"];
 

@@ -8,12 +8,14 @@ import * as clock from "./clock.js";
 import * as outbox from "./outbox.js";
 import { initObserve, refreshObserve } from "./observe.js";
 import { initPlan, refreshPlan } from "./plan.js";
+import { refreshSessionList } from "./sessionlist.js";
 import { addPending, noteFor } from "./sessions.js";
 import { resetSession, save, state } from "./state.js";
+import { initSubmit, refreshSubmit } from "./submit.js";
 import { onSyncChange, startSync, syncNow } from "./sync.js";
 import { $, $$, banner, clearProblems, fmt, h, readValue, showProblems, table } from "./ui.js";
 
-const VIEWS = ["login", "setup", "plan", "observe", "results"];
+const VIEWS = ["login", "setup", "plan", "observe", "results", "sessions"];
 
 export function show(view) {
   for (const v of VIEWS) $(`#view-${v}`).hidden = v !== view;
@@ -27,6 +29,8 @@ export function show(view) {
   if (view === "plan") refreshPlan();
   if (view === "observe") refreshObserve();
   if (view === "setup") refreshSetup();
+  if (view === "results") refreshSubmit();
+  if (view === "sessions") refreshSessionList(show);
 }
 
 // --- header ----------------------------------------------------------------------------
@@ -102,6 +106,8 @@ function renderAll() {
   if (view === "plan") refreshPlan();
   if (view === "observe") refreshObserve();
   if (view === "setup") refreshSetup();
+  if (view === "results") refreshSubmit();
+  if (view === "sessions") refreshSessionList(show);
 }
 
 // --- sign-in ---------------------------------------------------------------------------
@@ -227,6 +233,7 @@ function initSetup() {
     if (inst) body.instrument_id = Number(inst);
     const key = outbox.uuid();
     body.notes = noteFor(key);
+    body.started_at = clock.isoUtc(clock.nowMs()); // the tablet's instant, kept when created offline
     const r = await api.call("POST", "/api/v1/sessions", body);
     if (!r.ok && r.status !== 0) {
       if (r.status === 401) { banner(t("errors.auth")); show("login"); return; }
@@ -234,7 +241,7 @@ function initSetup() {
     }
     if (r.status === 0) addPending(key, body); // offline: created on the server by the next sync
     const id = r.ok ? r.data.id : null;
-    resetSession({ key, id, method, title: body.title, site, meteo, created_ms: Date.now() });
+    resetSession({ key, id, method, title: body.title, site, meteo, created_ms: Date.now(), started_at: body.started_at, status: "draft" });
     document.body.dataset.method = method;
     banner(id === null ? t("setup.pending") : t("setup.started", { id }));
     show(id === null ? "observe" : "plan");
@@ -291,6 +298,9 @@ async function boot() {
   initPlan();
   initObserve();
   initResults();
+  initSubmit();
+  document.addEventListener("starcal:reduced", (ev) => renderResult(ev.detail));
+  $("#sessions-refresh").addEventListener("click", () => refreshSessionList(show));
   for (const b of $$("#tabs button")) b.addEventListener("click", () => show(b.dataset.view));
   renderNet();
   renderClock();

@@ -15,6 +15,7 @@ import * as clock from "./clock.js";
 import * as outbox from "./outbox.js";
 import { starName } from "./plan.js";
 import { save, state } from "./state.js";
+import { FROZEN, statusText } from "./submit.js";
 import { lastError, syncNow } from "./sync.js";
 import { $, banner, clearProblems, fmt, h, readValue, showProblems, table } from "./ui.js";
 
@@ -444,6 +445,9 @@ async function saveSightingInner() {
   const box = $("#observe-main");
   clearProblems(box);
   const s = state.session;
+  if (FROZEN.has(s.status)) {
+    return showProblems(box, [{ field: null, message: t("loop.frozen", { id: s.id, status: statusText(s.status) }) }]);
+  }
   const problems = [];
   const target = $("#obs-target").value.trim();
   if (!target) problems.push({ field: "target", message: t("errors.required") });

@@ -4,7 +4,7 @@
 import { getLanguage, t } from "../i18n.js";
 import * as api from "./api.js";
 import * as clock from "./clock.js";
-import { save, state } from "./state.js";
+import { setPlan, state } from "./state.js";
 import { $, banner, clearProblems, fmt, h, showProblems, table } from "./ui.js";
 
 const SVG = "http://www.w3.org/2000/svg";
@@ -66,9 +66,8 @@ export function initPlan() {
       if (r.status === 0) banner(t("common.offline_needed"));
       return showProblems(form, r.problems);
     }
-    state.plan = { ...r.data, fetched_ms: Date.now(), session_key: state.session.key };
     state.arc.step = 0;
-    save();
+    setPlan({ ...r.data, fetched_ms: Date.now(), session_key: state.session.key });
     refreshPlan();
   });
 }

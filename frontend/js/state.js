@@ -1,14 +1,22 @@
 // The tablet's own state between visits (localStorage; the sightings live in the IndexedDB
-// outbox): the current session, the cached plan, the guided-sequence position.
+// outbox): the current session, its plan, the guided-sequence position.
+//
+// Each session has its own plan: `plans` keeps the plan of every recent session by its tablet
+// key, and `plan` is always the current session's (or null). A new session, or another
+// session opened from the list, never shows the plan or targets of the one before.
 
 const KEY = "starcal.field";
+const KEEP_PLANS = 6; // plans kept for the most recent sessions (≈ 50 kB each)
 
-const DEFAULT = { session: null, plan: null, arc: { step: 0 }, ea: { group: "1", groups: ["1"], star: null, group_started: {} } };
+const DEFAULT = { session: null, plan: null, plans: {}, arc: { step: 0 }, ea: { group: "1", groups: ["1"], star: null, group_started: {} } };
 
 export function load() {
   try {
     const s = JSON.parse(localStorage.getItem(KEY));
-    return s ? { ...structuredClone(DEFAULT), ...s } : structuredClone(DEFAULT);
+    const out = s ? { ...structuredClone(DEFAULT), ...s } : structuredClone(DEFAULT);
+    // a plan made for another session (kept by an older version of the app) is not this one's
+    if (out.plan && out.session && out.plan.session_key && out.plan.session_key !== out.session.key) out.plan = null;
+    return out;
   } catch (_e) {
     return structuredClone(DEFAULT);
   }
@@ -20,8 +28,21 @@ export function save() {
   localStorage.setItem(KEY, JSON.stringify(state));
 }
 
+/** The current session's new plan (kept with the session's tablet key). */
+export function setPlan(plan) {
+  state.plan = plan;
+  if (state.session) {
+    const plans = { ...(state.plans || {}), [state.session.key]: plan };
+    const keys = Object.keys(plans).sort((a, b) => (plans[b].fetched_ms || 0) - (plans[a].fetched_ms || 0));
+    state.plans = Object.fromEntries(keys.slice(0, KEEP_PLANS).map((k) => [k, plans[k]]));
+  }
+  save();
+}
+
+/** Make ``session`` the current one: its own plan (if the tablet made one), a fresh sequence. */
 export function resetSession(session) {
   state.session = session;
+  state.plan = (session && state.plans?.[session.key]) || null;
   state.arc = { step: 0 };
   state.ea = { group: "1", groups: ["1"], star: null, group_started: {} };
   save();

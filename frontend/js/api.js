@@ -40,6 +40,19 @@ export function problemsOf(body) {
   return [{ field: null, message: JSON.stringify(detail) }];
 }
 
+const reachability = new Set();
+
+/** fn(ok) after every API exchange: true when the server answered, false on a network failure.
+ *  Answers the service worker may give from its cache (plan, instruments) do not count. */
+export function onReachability(fn) {
+  reachability.add(fn);
+}
+
+function reached(path, ok) {
+  if (ok && /^\/api\/v1\/(planner|instruments)(\?|$)/.test(path)) return;
+  for (const fn of reachability) fn(ok);
+}
+
 export async function call(method, path, body = undefined, { form = false } = {}) {
   const headers = {};
   const t = token();
@@ -58,8 +71,10 @@ export async function call(method, path, body = undefined, { form = false } = {}
   try {
     r = await fetch(path, { method, headers, body: payload, cache: "no-store" });
   } catch (_e) {
+    reached(path, false);
     return { ok: false, status: 0, data: null, problems: [{ field: null, message: "network" }] };
   }
+  reached(path, true);
   let data = null;
   const text = await r.text();
   try { data = text ? JSON.parse(text) : null; } catch (_e) { data = text; }

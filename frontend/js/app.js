@@ -8,12 +8,14 @@ import * as clock from "./clock.js";
 import * as outbox from "./outbox.js";
 import { initObserve, refreshObserve } from "./observe.js";
 import { initPlan, refreshPlan } from "./plan.js";
+import { initNetStatus, probe, render as renderNet } from "./netstatus.js";
 import { refreshSessionList } from "./sessionlist.js";
 import { addPending, noteFor } from "./sessions.js";
 import { resetSession, save, state } from "./state.js";
 import { initSubmit, refreshSubmit } from "./submit.js";
 import { onSyncChange, startSync, syncNow } from "./sync.js";
 import { $, $$, banner, clearProblems, fmt, h, readValue, showProblems, table } from "./ui.js";
+import { keepAwake } from "./wakelock.js";
 
 const VIEWS = ["login", "setup", "plan", "observe", "results", "sessions"];
 
@@ -22,6 +24,7 @@ export function show(view) {
   for (const b of $$("#tabs button")) b.setAttribute("aria-current", b.dataset.view === view ? "page" : "false");
   $("#tabs").hidden = view === "login";
   $("#logout").hidden = view === "login";
+  keepAwake(view === "observe");
   if (view !== "login") {
     state.view = view;
     save();
@@ -34,12 +37,6 @@ export function show(view) {
 }
 
 // --- header ----------------------------------------------------------------------------
-
-function renderNet() {
-  const el = $("#net-status");
-  el.dataset.online = String(navigator.onLine);
-  el.textContent = navigator.onLine ? t("status.online") : t("status.offline");
-}
 
 export async function renderUnsynced(n) {
   const count = n ?? (await outbox.unsyncedCount());
@@ -78,13 +75,13 @@ function initHeader() {
   });
   $("#night").addEventListener("click", () => setNight(!document.body.classList.contains("night")));
   setNight(localStorage.getItem("starcal.night") === "1");
-  $("#unsynced").addEventListener("click", () => syncNow());
+  $("#unsynced").addEventListener("click", () => { probe(); syncNow(); });
   $("#logout").addEventListener("click", () => {
     api.forgetLogin();
     show("login");
   });
-  window.addEventListener("online", () => { renderNet(); measureClock(); });
-  window.addEventListener("offline", renderNet);
+  initNetStatus();
+  window.addEventListener("online", () => measureClock());
   window.addEventListener("starcal:saved", () => renderUnsynced());
   onSyncChange((n, err) => {
     renderUnsynced(n);
@@ -117,7 +114,18 @@ function initLogin() {
     ev.preventDefault();
     const form = $("#login-form");
     clearProblems(form);
-    const r = await api.login($("#login-username").value.trim(), $("#login-password").value);
+    const button = $("#login-submit");
+    button.disabled = true;
+    button.setAttribute("aria-busy", "true");
+    button.textContent = t("login.busy");
+    let r;
+    try {
+      r = await api.login($("#login-username").value.trim(), $("#login-password").value);
+    } finally {
+      button.disabled = false;
+      button.removeAttribute("aria-busy");
+      button.textContent = t("login.submit");
+    }
     if (!r.ok) {
       showProblems(form, r.status === 401 || r.status === 400 ? [{ field: null, message: t("login.failed") }] : r.problems);
       return;
@@ -302,7 +310,6 @@ async function boot() {
   document.addEventListener("starcal:reduced", (ev) => renderResult(ev.detail));
   $("#sessions-refresh").addEventListener("click", () => refreshSessionList(show));
   for (const b of $$("#tabs button")) b.addEventListener("click", () => show(b.dataset.view));
-  renderNet();
   renderClock();
   renderUnsynced();
   if (state.session) document.body.dataset.method = state.session.method;

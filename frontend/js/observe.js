@@ -465,8 +465,11 @@ async function saveSightingInner() {
   rows.push(rec);
   allRows.push(rec);
   mark = null;
+  secondMark = null;
+  $("#remark-confirm").hidden = true;
   $("#obs-az").value = "";
   $("#obs-el").value = "";
+  $("#mark").focus(); // ready for the next sighting
   if (s.method === "arc_length") {
     if (!isPolaris(target)) {
       const p = lastPolaris();
@@ -500,13 +503,63 @@ async function saveSightingInner() {
   if (s.method === "equal_altitude" && (starCounts(state.ea.group).get(target) || 0) >= rules().perStarMin) scheduleLive();
 }
 
+/** A second Mark within this many seconds of an unsaved one asks before replacing it. */
+export const REMARK_ASK_S = 10;
+let secondMark = null; // the instant of a second Mark waiting for the crew's answer
+
+function takeMark(ms) {
+  mark = { ms };
+  secondMark = null;
+  $("#remark-confirm").hidden = true;
+  renderMark();
+  tickTimer();
+  const az = $("#obs-az");
+  az.focus(); // the readings come next: Enter moves on (azimuth → elevation → save)
+  az.select();
+}
+
+function onMark() {
+  const ms = clock.nowMs(); // the instant of the touch, whatever the answer below
+  if (mark && (ms - mark.ms) / 1000 < REMARK_ASK_S) {
+    secondMark = ms;
+    $("#remark-text").textContent = t("quick.remark", { s: ((ms - mark.ms) / 1000).toFixed(1) });
+    $("#remark-confirm").hidden = false;
+    $("#remark-keep").focus();
+    return;
+  }
+  takeMark(ms);
+}
+
 export function initObserve() {
-  $("#mark").addEventListener("click", () => {
-    mark = { ms: clock.nowMs() };
-    renderMark();
-    tickTimer();
+  $("#mark").addEventListener("click", onMark);
+  $("#remark-replace").addEventListener("click", () => takeMark(secondMark));
+  $("#remark-keep").addEventListener("click", () => {
+    secondMark = null;
+    $("#remark-confirm").hidden = true;
+    $("#obs-az").focus();
   });
-  $("#discard-mark").addEventListener("click", () => { mark = null; renderMark(); });
+  $("#obs-az").addEventListener("keydown", (ev) => {
+    if (ev.key !== "Enter") return;
+    ev.preventDefault();
+    $("#obs-el").focus();
+    $("#obs-el").select();
+  });
+  $("#obs-el").addEventListener("keydown", (ev) => {
+    if (ev.key !== "Enter") return;
+    ev.preventDefault();
+    saveSighting();
+  });
+  $("#obs-target").addEventListener("keydown", (ev) => {
+    if (ev.key !== "Enter") return;
+    ev.preventDefault();
+    $("#mark").focus();
+  });
+  $("#discard-mark").addEventListener("click", () => {
+    mark = null;
+    secondMark = null;
+    $("#remark-confirm").hidden = true;
+    renderMark();
+  });
   for (const b of document.querySelectorAll(".face")) b.addEventListener("click", () => setFace(b.dataset.face));
   $("#save-sighting").addEventListener("click", () => saveSighting());
   $("#skip-star").addEventListener("click", () => {

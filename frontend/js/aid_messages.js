@@ -1,0 +1,31 @@
+// Texts of the quick-sighting aids (re-mark question, wake lock, connection truth, sign-in
+// busy state), English and 简体中文.
+
+import { registerMessages } from "../i18n.js";
+
+registerMessages({
+  en: {
+    "quick.remark": "A mark was taken {s} s ago and not saved. Replace it with the one just taken?",
+    "quick.remark_replace": "Replace",
+    "quick.remark_keep": "Keep the first mark",
+    "status.server_down": "server unreachable",
+    "status.server_down_title": "The network is up but the StarCal server does not answer: everything entered is kept on the tablet and sent when it answers.",
+    "status.checking": "checking…",
+    "login.busy": "Signing in…",
+    "wake.held": "Screen kept on while observing",
+    "wake.unavailable": "This browser cannot keep the screen on: set the tablet's screen timeout to the longest.",
+    "wake.refused": "The screen may turn off ({why}): set the tablet's screen timeout to the longest.",
+  },
+  "zh-CN": {
+    "quick.remark": "{s} 秒前的记时尚未保存。用刚才的记时替换它吗？",
+    "quick.remark_replace": "替换",
+    "quick.remark_keep": "保留第一次记时",
+    "status.server_down": "服务器无响应",
+    "status.server_down_title": "网络已连接，但 StarCal 服务器没有响应：录入的数据保存在平板上，服务器响应后自动上传。",
+    "status.checking": "正在检查……",
+    "login.busy": "正在登录……",
+    "wake.held": "观测期间保持屏幕常亮",
+    "wake.unavailable": "此浏览器无法保持屏幕常亮：请把平板的自动熄屏时间设为最长。",
+    "wake.refused": "屏幕可能熄灭（{why}）：请把平板的自动熄屏时间设为最长。",
+  },
+});

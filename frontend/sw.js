@@ -2,8 +2,11 @@
 // catalog subset it carries are kept in Cache Storage, so the app opens and works offline.
 // Strategy: network first (fresh when the server answers), the cached copy when it does not.
 // Sightings never pass through here: they wait in the IndexedDB outbox (js/outbox.js).
+// The review pages (/review/...) are kept the same way once visited, and /vendor/ files
+// (plotly.js, 4.8 MB) come from the cache first and are refreshed in the background, so a
+// repeat visit does not wait for them and the review pages open offline after one visit.
 
-const CACHE = "starcal-field-v2";
+const CACHE = "starcal-field-v3";
 const SHELL = [
   "/", "/index.html", "/i18n.js", "/night.js", "/css/field.css", "/manifest.webmanifest", "/icon.svg",
   "/js/app.js", "/js/api.js", "/js/angles.js", "/js/clock.js", "/js/outbox.js", "/js/sync.js",
@@ -11,10 +14,19 @@ const SHELL = [
   "/js/loop_messages.js", "/js/submit.js", "/js/sessionlist.js",
   "/js/aid_messages.js", "/js/wakelock.js", "/js/netstatus.js",
 ];
+// kept too, but not required for the field app to install (a failure here is tolerated)
+const REVIEW = [
+  "/review/", "/review/index.html", "/review/session.html", "/review/report.html", "/review/review.css",
+  "/review/common.js", "/review/messages.js", "/review/charts.js", "/review/dashboard.js", "/review/historyview.js",
+  "/review/session.js", "/review/sessionview.js", "/review/report.js", "/review/downloads.js", "/review/offline.js",
+  "/vendor/plotly.min.js",
+];
 const CACHED_API = ["/api/v1/planner", "/api/v1/instruments"];
 
 self.addEventListener("install", (event) => {
-  event.waitUntil(caches.open(CACHE).then((c) => c.addAll(SHELL)).then(() => self.skipWaiting()));
+  event.waitUntil(caches.open(CACHE)
+    .then((c) => c.addAll(SHELL).then(() => c.addAll(REVIEW).catch(() => {})))
+    .then(() => self.skipWaiting()));
 });
 
 self.addEventListener("activate", (event) => {
@@ -31,7 +43,9 @@ async function networkFirst(request, cacheKey) {
     if (response.ok) cache.put(cacheKey || request, response.clone());
     return response;
   } catch (err) {
-    const hit = await cache.match(cacheKey || request, { ignoreVary: true });
+    const hit = await cache.match(cacheKey || request, { ignoreVary: true })
+      // a review page asked with another ?id= than the one kept: the page itself is the same
+      || (new URL(request.url).pathname.startsWith("/review/") && await cache.match(request, { ignoreSearch: true, ignoreVary: true }));
     if (hit) return hit;
     if (request.mode === "navigate") {
       const shell = await cache.match("/");
@@ -39,6 +53,20 @@ async function networkFirst(request, cacheKey) {
     }
     throw err;
   }
+}
+
+async function cacheFirst(request, event) {
+  const cache = await caches.open(CACHE);
+  const hit = await cache.match(request, { ignoreVary: true });
+  const refresh = fetch(request).then((response) => {
+    if (response.ok) return cache.put(request, response.clone()).then(() => response);
+    return response;
+  });
+  if (hit) {
+    event.waitUntil(refresh.catch(() => {}));
+    return hit;
+  }
+  return refresh;
 }
 
 self.addEventListener("fetch", (event) => {
@@ -50,7 +78,11 @@ self.addEventListener("fetch", (event) => {
     if (CACHED_API.some((p) => url.pathname === p)) event.respondWith(networkFirst(request));
     return;
   }
-  if (url.pathname.startsWith("/review/") || url.pathname.startsWith("/vendor/")) return;
+  if (url.pathname.startsWith("/vendor/swagger-ui")) return;
+  if (url.pathname.startsWith("/vendor/")) {
+    event.respondWith(cacheFirst(request, event));
+    return;
+  }
   const key = request.mode === "navigate" && (url.pathname === "/" || url.pathname === "/index.html") ? "/" : undefined;
   event.respondWith(networkFirst(request, key));
 });

@@ -3,9 +3,9 @@
 Routers live in :mod:`starcal.api.routes`, one module per resource, each exposing
 ``router``; :data:`ROUTERS` lists them in order (add your module's name there). The
 static frontend (repository ``frontend/`` or ``settings.frontend_dir``) is mounted at
-``/`` after the API, plotly.js from the plotly package at ``/vendor/plotly.min.js`` and
-Swagger UI from the swagger-ui-bundle package under ``/vendor/swagger-ui`` (sites are
-offline: no CDN).
+``/`` after the API, plotly.js from the plotly package at ``/vendor/plotly.min.js``
+(gzip-compressed, :mod:`.vendor_js`) and Swagger UI from the swagger-ui-bundle package
+under ``/vendor/swagger-ui`` (sites are offline: no CDN).
 """
 
 from __future__ import annotations
@@ -18,15 +18,15 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 from pathlib import Path
 
-from fastapi import FastAPI
+from fastapi import FastAPI, Request, Response
 from fastapi.openapi.docs import get_swagger_ui_html
-from fastapi.responses import FileResponse, HTMLResponse, JSONResponse
+from fastapi.responses import HTMLResponse, JSONResponse
 from fastapi.staticfiles import StaticFiles
 
 from .. import __version__
 from ..config import Settings, get_settings
 from ..db.session import Database
-from . import errors
+from . import errors, vendor_js
 from .body import BodyLimit
 from .security import secret_key
 
@@ -173,10 +173,11 @@ def create_app(settings: Settings | None = None, database: Database | None = Non
     _offline_docs(app)
     js = plotly_js()
     if js is not None:
+        vendor_js.precompress(js)
+
         @app.get("/vendor/plotly.min.js", include_in_schema=False)
-        def plotly_bundle() -> FileResponse:
-            return FileResponse(js, media_type="application/javascript",
-                                headers={"Cache-Control": "public, max-age=86400"})
+        def plotly_bundle(request: Request) -> Response:
+            return vendor_js.js_response(js, request)
 
     _document_schemas(app)
     front = frontend_dir(settings)

@@ -1,0 +1,88 @@
+"""Review pages on a tablet: exports download for a signed-in supervisor (the token goes with
+the request; the file is saved), plotly.js travels gzip-compressed with Vary/ETag/caching
+headers (304 on revalidation), the service worker opens the review pages offline after one
+visit, every control and link is ≥ 44 px high, and the pages have a favicon."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import httpx
+import pytest
+from e2e_support import LANDSCAPE
+from field_ui import login
+from review_seed import seeded_once, sign_in
+
+pytestmark = pytest.mark.browser
+
+SMALL = """() => [...document.querySelectorAll("button, select, input, textarea, a[href]")]
+  .filter((e) => {
+    const r = e.getBoundingClientRect();
+    return r.width > 0 && r.height > 0 && r.height < 44;
+  })
+  .map((e) => `${e.id || e.textContent.trim().slice(0, 30)}: ${e.getBoundingClientRect().height}px`)"""
+
+
+@pytest.fixture
+def seeded(server_url, api_client, make_user, api_token):
+    return seeded_once(server_url, api_client, make_user, api_token)
+
+
+def test_plotly_is_served_gzip_with_cache_headers(server_url):
+    url = f"{server_url}/vendor/plotly.min.js"
+    with httpx.stream("GET", url, headers={"Accept-Encoding": "identity"}) as plain:
+        plain.read()
+        raw_bytes = plain.num_bytes_downloaded
+        assert plain.headers.get("content-encoding") is None
+    with httpx.stream("GET", url, headers={"Accept-Encoding": "gzip, br"}) as gz:
+        body = gz.read()
+        gz_bytes = gz.num_bytes_downloaded
+        headers = gz.headers
+    print(f"plotly.min.js on the wire: {raw_bytes} bytes plain, {gz_bytes} bytes gzip")
+    assert headers["content-encoding"] == "gzip" and "accept-encoding" in headers["vary"].lower()
+    assert "max-age" in headers["cache-control"] and headers["etag"]
+    assert len(body) == raw_bytes and gz_bytes < raw_bytes / 2.5
+    again = httpx.get(url, headers={"If-None-Match": headers["etag"], "Accept-Encoding": "gzip"})
+    assert again.status_code == 304 and again.content == b""
+
+
+def test_exports_download_with_the_token_and_pages_open_offline(new_context, seeded, test_output):
+    ctx = new_context(viewport=LANDSCAPE, accept_downloads=True)
+    page = ctx.new_page()
+    login(page, *seeded.supervisor)  # the field app installs the service worker
+    page.wait_for_function("navigator.serviceWorker.controller !== null")
+    sid = seeded.arc_sessions[0]
+    sign_in(page, f"/review/session.html?id={sid}", seeded.supervisor)
+    assert page.evaluate("document.querySelector('link[rel=icon]').href").endswith("/icon.svg")
+    assert page.evaluate(SMALL) == []
+
+    # an export link downloads the file (it answered 401 without the token)
+    with page.expect_download() as info:
+        page.click("#export-json")
+    download = info.value
+    saved = test_output / f"review-export-{sid}.json"
+    download.save_as(str(saved))
+    doc = json.loads(saved.read_text())
+    assert doc["session"]["id"] == sid and doc["sightings"]
+    with page.expect_download() as info:
+        page.click("#export-csv")
+    assert info.value.suggested_filename.endswith(".csv")
+    assert "target" in Path(info.value.path()).read_text(encoding="utf-8").splitlines()[0]
+
+    # signed out, the link says what to do instead of saving an error page
+    page.evaluate("localStorage.removeItem('starcal.token')")
+    page.click("#export-results-csv")
+    page.wait_for_selector(".download-status.error")
+    assert "sign in again" in page.inner_text(".download-status.error").lower()
+
+    # offline after one visit: the history page and the session page (plotly too) open
+    sign_in(page, "/review/index.html", seeded.supervisor)
+    assert page.evaluate(SMALL) == []
+    ctx.set_offline(True)
+    page.reload()
+    page.wait_for_function("typeof window.Plotly === 'object'")
+    page.goto(f"/review/session.html?id={seeded.arc_sessions[1]}")
+    page.wait_for_function("typeof window.Plotly === 'object' && document.querySelector('header.bar')")
+    page.screenshot(path=str(test_output / "review-offline-session.png"))
+    ctx.set_offline(False)

@@ -87,6 +87,13 @@ class Instrument(Base):
     owner: Mapped[str] = mapped_column(String(200), default="")
     notes: Mapped[str] = mapped_column(Text, default="")
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utcnow)
+    # the instrument's own specification (null: none set); history's "in specification"
+    arc_pointing_error_max_arcsec: Mapped[float | None] = mapped_column(Double)  # |Δ| ≤
+    arc_sigma_max_arcsec: Mapped[float | None] = mapped_column(Double)  # σ of the pairs ≤
+    ta_daz_cos_el_rms_max_arcsec: Mapped[float | None] = mapped_column(Double)  # RMS of ΔA·cosE ≤
+    ta_del_rms_max_arcsec: Mapped[float | None] = mapped_column(Double)  # RMS of ΔE ≤
+    pe_rule_set: Mapped[str | None] = mapped_column(String(100))  # e.g. "GB/T 17943-2000"
+    pe_grade: Mapped[int | None] = mapped_column(Integer)  # 1 | 2 of that rule set
 
 
 class Site(Base):
@@ -103,7 +110,11 @@ class Site(Base):
 
 
 class BasePoint(Base):
-    """An astronomical base point: known φ, λ with their σ (seed 001, table 1)."""
+    """A base point: known φ, λ with their σ (seed 001, table 1).
+
+    Astronomical coordinates, or geodetic (GNSS) ones with the deflection of the vertical
+    (ξ, η) that converts them (reductions.deflection): both deflection columns or neither.
+    """
 
     __tablename__ = "base_points"
 
@@ -115,6 +126,8 @@ class BasePoint(Base):
     height_m: Mapped[float] = mapped_column(Double, default=0.0)
     sigma_latitude_arcsec: Mapped[float | None] = mapped_column(Double)
     sigma_longitude_s: Mapped[float | None] = mapped_column(Double)
+    deflection_xi_arcsec: Mapped[float | None] = mapped_column(Double)
+    deflection_eta_arcsec: Mapped[float | None] = mapped_column(Double)
     source: Mapped[str] = mapped_column(Text, default="")
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utcnow)
 
@@ -173,7 +186,7 @@ class EopUpload(Base):
 
 
 class Campaign(Base):
-    """A field campaign bracketed by personal-equation calibrations at a base point (DESIGN §1e)."""
+    """A field campaign bracketed by personal-equation calibrations at a base point (docs/design.md §1e)."""
 
     __tablename__ = "campaigns"
 
@@ -285,7 +298,7 @@ class Reduction(Base):
 
 
 class PointingModel(Base):
-    """A TPOINT-style pointing model kept for an instrument (DESIGN §1c; docs/pointing_model.md).
+    """A TPOINT-style pointing model kept for an instrument (docs/design.md §1c; docs/pointing_model.md).
 
     ``terms`` {term: arcsec} is what ``correct_readings`` and ``options.pointing_model``
     take; ``errors`` {term: sigma_arcsec | null}; ``fit_report`` the whole report of

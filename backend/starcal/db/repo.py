@@ -340,10 +340,22 @@ def set_exclusion(db: Session, actor: Any, row: m.Sighting, excluded: bool,
 # --- reductions -------------------------------------------------------------------------
 
 
+def _known_from_base_point(doc: dict[str, Any], bp: dict[str, Any]) -> None:
+    """``known_*`` from a base point; a geodetic one's deflection of the vertical goes into the
+    site block, where the reduction reads it (a site stating its own deflection keeps it)."""
+    doc["known_latitude_deg"] = bp["latitude_deg"]
+    doc["known_longitude_deg"] = bp["longitude_deg"]
+    if bp.get("deflection_xi_arcsec") is not None and "site" in doc:
+        doc["site"].setdefault("deflection_xi_arcsec", bp["deflection_xi_arcsec"])
+        doc["site"].setdefault("deflection_eta_arcsec", bp["deflection_eta_arcsec"])
+
+
 def session_document(db: Session, session: m.ObservationSession,
                      sightings: Sequence[m.Sighting], options: dict | None = None) -> dict:
-    """The exchange document (DESIGN §4) of a stored session: what ``reduce`` is given.
+    """The exchange document (docs/design.md §4) of a stored session: what ``reduce`` is given.
 
+    A base point's coordinates become ``known_*``; a geodetic base point's deflection of the
+    vertical goes into the site block (``site.deflection_*``), where the reduction reads it.
     Each sighting is its stored raw JSON with the exclusion flag of the row; the session's
     default meteo fills readings that carry none. A submitted or approved session's site,
     base point, EOP override and options come from the context frozen at submission
@@ -358,8 +370,7 @@ def session_document(db: Session, session: m.ObservationSession,
                                                 "approximate") if k in site} \
                 if frozen.get("site_id") is not None else dict(site)
         if frozen.get("base_point"):
-            doc["known_latitude_deg"] = frozen["base_point"]["latitude_deg"]
-            doc["known_longitude_deg"] = frozen["base_point"]["longitude_deg"]
+            _known_from_base_point(doc, frozen["base_point"])
         if frozen.get("eop"):
             doc["eop"] = dict(frozen["eop"])
         doc["options"] = {**(frozen.get("options") or {}), **(options or {})}
@@ -372,8 +383,8 @@ def session_document(db: Session, session: m.ObservationSession,
     if not frozen:
         if session.base_point_id is not None:
             bp = db.get(m.BasePoint, session.base_point_id)
-            doc["known_latitude_deg"] = bp.latitude_deg
-            doc["known_longitude_deg"] = bp.longitude_deg
+            _known_from_base_point(doc, {k: getattr(bp, k) for k in (
+                "latitude_deg", "longitude_deg", "deflection_xi_arcsec", "deflection_eta_arcsec")})
         if session.eop:
             doc["eop"] = dict(session.eop)
         doc["options"] = {**(session.options or {}), **(options or {})}

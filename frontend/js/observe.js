@@ -14,6 +14,7 @@ import { provisionalArc } from "./arcmath.js";
 import * as clock from "./clock.js";
 import * as outbox from "./outbox.js";
 import { starName } from "./plan.js";
+import { pointNow } from "./pointnow.js";
 import { save, state } from "./state.js";
 import { FROZEN, statusText } from "./submit.js";
 import { lastError, syncNow } from "./sync.js";
@@ -91,9 +92,31 @@ function renderArcInstruction() {
   else next.textContent = t("observe.next_star", { i: e.index, target: starName(e.target) || "…" });
   next.dataset.role = e.role;
   next.dataset.target = e.target || "";
-  const where = e.role === "polaris" ? state.plan?.polaris : e.star;
-  $("#next-where").textContent = where ? t("observe.where", { az: fmt(where.azimuth_deg, 1), el: fmt(where.elevation_deg, 1) }) : "";
+  renderWhereNow(e);
   offerTarget(`${state.session.key}:arc:${state.arc.step}`, e.target);
+}
+
+/** The target's place at this instant (encoder reading once Polaris is sighted), live; the
+ *  plan's mid-window place when the ephemeris cannot give it. */
+function renderWhereNow(e = arcExpected()) {
+  const el = $("#next-where");
+  const eph = sessionEphemeris();
+  const target = e.role === "polaris" ? "Polaris" : e.target;
+  const polaris = [...rows].reverse().find((r) => isPolaris(r.data.target) && r.data.face !== "R")?.data || null;
+  const now = clock.nowMs();
+  const p = eph && target ? pointNow(eph, target, now, { polaris, meteo: state.session.meteo }) : null;
+  if (p) {
+    el.textContent = t(p.mode === "encoder" ? "point.encoder" : "point.true",
+      { az: fmt(p.azimuth_deg, 2), el: fmt(p.elevation_deg, 2), utc: polaris ? polaris.utc.slice(11, 19) : "" });
+    el.dataset.mode = p.mode;
+    el.dataset.az = String(p.azimuth_deg);
+    el.dataset.el = String(p.elevation_deg);
+    el.dataset.utc = clock.isoUtc(now);
+    return;
+  }
+  const where = e.role === "polaris" ? state.plan?.polaris : e.star;
+  el.textContent = where ? t("observe.where", { az: fmt(where.azimuth_deg, 1), el: fmt(where.elevation_deg, 1) }) : "";
+  el.dataset.mode = where ? "plan" : "";
 }
 
 function tickTimer() {
@@ -599,5 +622,8 @@ export function initObserve() {
     refreshObserve();
   });
   setInterval(() => { tickTimer(); tickCountdown(); }, 250);
+  setInterval(() => {
+    if (state.session?.method === "arc_length" && !$("#view-observe").hidden) renderWhereNow();
+  }, 1000);
   window.addEventListener("online", () => scheduleLive());
 }

@@ -6,6 +6,7 @@ target at the hint's instant (an encoder 100° off true north, no noise)."""
 from __future__ import annotations
 
 import pytest
+from e2e_support import wait_js
 from field_ui import Instrument, compute_plan, enter_sighting, login, open_observe, start_session
 
 pytestmark = pytest.mark.browser
@@ -33,7 +34,7 @@ def test_hint_is_the_place_now_and_the_encoder_reading_after_polaris(new_context
     az, el = truth.read("Polaris", h["utc"])
     assert _daz(h["az"], az) < TOL_DEG and abs(h["el"] - el) < TOL_DEG, (h, az, el)
     # updated live
-    page.wait_for_function(f"document.querySelector('#next-where').dataset.utc !== '{h['utc']}'")
+    wait_js(page, f"document.querySelector('#next-where').dataset.utc !== '{h['utc']}'")
 
     encoder = Instrument(ia_arcsec=100.0 * 3600.0, ie_arcsec=0.0, noise_arcsec=0.0)
     enter_sighting(page, encoder)  # Polaris, read on a circle 100° off

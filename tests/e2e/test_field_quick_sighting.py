@@ -7,7 +7,7 @@ busy; the connection badge says when the server, not the network, is down."""
 from __future__ import annotations
 
 import pytest
-from e2e_support import LANDSCAPE
+from e2e_support import LANDSCAPE, wait_js
 from field_ui import Instrument, compute_plan, dms, enter_sighting, login, open_observe, saves, start_session
 
 pytestmark = pytest.mark.browser
@@ -55,7 +55,7 @@ def test_three_touches_on_a_landscape_tablet_without_scrolling(new_context, api_
 
     inst = Instrument(seed=21)
     enter_sighting(page, inst)  # the save banner is up now, as on a real night
-    page.wait_for_function("document.querySelector('#obs-target').value.trim() !== ''")
+    wait_js(page, "document.querySelector('#obs-target').value.trim() !== ''")
     assert page.evaluate("window.scrollY") == 0
     bottoms = page.evaluate(BOTTOMS)
     print("landscape 1024x768 bottoms (px):", bottoms)
@@ -77,7 +77,7 @@ def test_three_touches_on_a_landscape_tablet_without_scrolling(new_context, api_
     page.keyboard.type(dms(el))  # DMS still reads on the decimal keypad's field
     before = saves(page)
     page.keyboard.press("Enter")
-    page.wait_for_function(f"Number(document.body.dataset.saves || 0) > {before}")
+    wait_js(page, f"Number(document.body.dataset.saves || 0) > {before}")
     page.wait_for_selector("#unsynced[data-count='0']")
     stored = api_client.get(f"/api/v1/sessions/{sid}/sightings").json()
     assert [s["raw"]["utc"] for s in stored][-1] == utc

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import httpx
 import pytest
-from e2e_support import LANDSCAPE
+from e2e_support import LANDSCAPE, wait_js
 from field_ui import Instrument, compute_plan, enter_sighting, login, open_observe
 
 pytestmark = pytest.mark.browser
@@ -49,7 +49,7 @@ def test_submit_return_fix_resubmit_with_own_plans_and_offline_start(new_context
     assert started and page.evaluate("window.starcalField.state.session.id") is None
     ctx.set_offline(False)
     page.click("#unsynced")
-    page.wait_for_function("window.starcalField.state.session.id !== null")
+    wait_js(page, "window.starcalField.state.session.id !== null")
     sid = page.evaluate("window.starcalField.state.session.id")
     obs_h = {"Authorization": f"Bearer {api_token(observer, password)}"}
     stored = httpx.get(f"{server_url}/api/v1/sessions/{sid}", headers=obs_h).json()
@@ -79,7 +79,7 @@ def test_submit_return_fix_resubmit_with_own_plans_and_offline_start(new_context
     page.fill("#obs-az", "1.5")
     page.fill("#obs-el", "40.2")
     page.click("#save-sighting")
-    page.wait_for_function("document.querySelector('.field-error[data-for=observe]').textContent.includes('Withdraw')")
+    wait_js(page, "document.querySelector('.field-error[data-for=observe]').textContent.includes('Withdraw')")
     page.click("#discard-mark")
 
     # a new session of another method never shows the previous session's plan or targets

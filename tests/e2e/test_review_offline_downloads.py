@@ -10,7 +10,7 @@ from pathlib import Path
 
 import httpx
 import pytest
-from e2e_support import LANDSCAPE
+from e2e_support import LANDSCAPE, wait_js
 from field_ui import login
 from review_seed import seeded_once, sign_in
 
@@ -51,7 +51,7 @@ def test_exports_download_with_the_token_and_pages_open_offline(new_context, see
     ctx = new_context(viewport=LANDSCAPE, accept_downloads=True)
     page = ctx.new_page()
     login(page, *seeded.supervisor)  # the field app installs the service worker
-    page.wait_for_function("navigator.serviceWorker.controller !== null")
+    wait_js(page, "navigator.serviceWorker.controller !== null")
     sid = seeded.arc_sessions[0]
     sign_in(page, f"/review/session.html?id={sid}", seeded.supervisor)
     assert page.evaluate("document.querySelector('link[rel=icon]').href").endswith("/icon.svg")
@@ -81,8 +81,8 @@ def test_exports_download_with_the_token_and_pages_open_offline(new_context, see
     assert page.evaluate(SMALL) == []
     ctx.set_offline(True)
     page.reload()
-    page.wait_for_function("typeof window.Plotly === 'object'")
+    wait_js(page, "typeof window.Plotly === 'object'")
     page.goto(f"/review/session.html?id={seeded.arc_sessions[1]}")
-    page.wait_for_function("typeof window.Plotly === 'object' && document.querySelector('header.bar')")
+    wait_js(page, "typeof window.Plotly === 'object' && document.querySelector('header.bar')")
     page.screenshot(path=str(test_output / "review-offline-session.png"))
     ctx.set_offline(False)

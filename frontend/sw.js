@@ -12,7 +12,7 @@ const SHELL = [
   "/js/app.js", "/js/api.js", "/js/angles.js", "/js/clock.js", "/js/outbox.js", "/js/sync.js",
   "/js/state.js", "/js/ui.js", "/js/plan.js", "/js/observe.js", "/js/sessions.js", "/js/arcmath.js",
   "/js/loop_messages.js", "/js/submit.js", "/js/sessionlist.js",
-  "/js/aid_messages.js", "/js/wakelock.js", "/js/netstatus.js", "/js/pointnow.js",
+  "/js/aid_messages.js", "/js/wakelock.js", "/js/netstatus.js", "/js/pointnow.js", "/js/wrongstar.js",
 ];
 // kept too, but not required for the field app to install (a failure here is tolerated)
 const REVIEW = [

@@ -15,6 +15,7 @@ import * as clock from "./clock.js";
 import * as outbox from "./outbox.js";
 import { starName } from "./plan.js";
 import { pointNow } from "./pointnow.js";
+import { checkReading, showWrongStar } from "./wrongstar.js";
 import { save, state } from "./state.js";
 import { FROZEN, statusText } from "./submit.js";
 import { lastError, syncNow } from "./sync.js";
@@ -117,6 +118,19 @@ function renderWhereNow(e = arcExpected()) {
   const where = e.role === "polaris" ? state.plan?.polaris : e.star;
   el.textContent = where ? t("observe.where", { az: fmt(where.azimuth_deg, 1), el: fmt(where.elevation_deg, 1) }) : "";
   el.dataset.mode = where ? "plan" : "";
+}
+
+/** Question a star reading far from its target's place (js/wrongstar.js), before the next one. */
+function checkWrongStar(s, record) {
+  const before = rows.filter((r) => r.seq < record.seq);
+  const polaris = [...before].reverse().find((r) => isPolaris(r.data.target) && r.data.face !== "R")?.data || null;
+  const result = record.data.face === "R" ? null : checkReading(sessionEphemeris(), record.data, polaris, s.meteo);
+  showWrongStar(s, record, result, async () => {
+    await syncNow();
+    await refreshObserve();
+    window.dispatchEvent(new CustomEvent("starcal:saved"));
+    scheduleLive();
+  });
 }
 
 function tickTimer() {
@@ -407,7 +421,7 @@ function renderSightings() {
       cells: [r.seq, r.data.target, r.data.utc.slice(11, 23), fmt(r.data.azimuth_deg, 4), fmt(r.data.elevation_deg, 4), r.data.face || "",
         r.data.group || "", r.synced ? "✓" : r.rejected ? rejectedCell(r) : "…"],
       r,
-    })), (x) => (x.r.rejected ? "flag" : ""));
+    })), (x) => (x.r.rejected ? "flag" : x.r.excluded ? "excluded" : ""));
 }
 
 function rejectedCell(r) {
@@ -436,7 +450,7 @@ async function renderObserve() {
   $("#observe-main").hidden = !s;
   if (!s) return;
   allRows = await outbox.listSightings(s.key);
-  rows = allRows.filter((r) => !r.rejected);
+  rows = allRows.filter((r) => !r.rejected && !r.excluded);
   const names = ["Polaris", ...(state.plan?.stars || []).map((x) => x.target)];
   $("#targets").replaceChildren(...names.map((n) => h("option", { value: n })));
   renderMark();
@@ -522,6 +536,7 @@ async function saveSightingInner() {
   }
   allRows = await outbox.listSightings(s.key);
   renderSightings();
+  if (s.method === "arc_length") checkWrongStar(s, allRows.find((r) => r.client_id === rec.client_id) || rec);
   if (s.method === "arc_length") scheduleLive(); // a Polaris sighting can bracket the last pair too
   if (s.method === "equal_altitude" && (starCounts(state.ea.group).get(target) || 0) >= rules().perStarMin) scheduleLive();
 }

@@ -128,3 +128,27 @@ export async function assignSession(sessionKey, serverSessionId) {
   }
   await new Promise((resolve) => { store.transaction.oncomplete = resolve; });
 }
+
+/** Give a sighting still on the tablet another target (the crew's one-touch correction). */
+export async function retarget(clientId, target) {
+  const store = await tx("readwrite");
+  const rec = await req(store.get(clientId));
+  if (rec && !rec.synced) {
+    rec.data = { ...rec.data, target };
+    store.put(rec);
+  }
+  await new Promise((resolve) => { store.transaction.oncomplete = resolve; });
+  return [];
+}
+
+/** Note that a stored sighting was excluded on the server (with the reason): the tablet leaves
+ *  it out of its own live results, as the server does. */
+export async function markExcluded(clientId, reason) {
+  const store = await tx("readwrite");
+  const rec = await req(store.get(clientId));
+  if (rec) {
+    rec.excluded = reason;
+    store.put(rec);
+  }
+  await new Promise((resolve) => { store.transaction.oncomplete = resolve; });
+}

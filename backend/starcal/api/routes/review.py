@@ -26,10 +26,10 @@ from ...canonical import sha256_of
 from ...db import models as m
 from ...db import repo
 from ...db.base import utcnow
+from .. import stored_pointing_models
 from ..deps import CurrentUser, DbSession, Supervisor
 from ..errors import ERROR_RESPONSES, ApiError
 from ..schemas import AuditOut, PathId, ReduceIn, ReductionOut, SessionOut, SessionPatch, SightingOut
-from . import pointing_models
 from . import sessions as sessions_routes
 
 router = APIRouter(prefix="/api/v1/review", tags=["review"], responses=ERROR_RESPONSES)
@@ -168,7 +168,7 @@ class ExclusionChangeOut(BaseModel):
 def _options_again(newest: m.Reduction | None) -> dict:
     """The newest version's options, sent again (a stored model by id, not its copied terms)."""
     options = dict(newest.options or {}) if newest else {}
-    if options.get(pointing_models.OPTION) is not None:
+    if options.get(stored_pointing_models.OPTION) is not None:
         options.pop("pointing_model", None)
     return options
 

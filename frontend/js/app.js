@@ -8,18 +8,23 @@ import * as clock from "./clock.js";
 import * as outbox from "./outbox.js";
 import { initObserve, refreshObserve } from "./observe.js";
 import { initPlan, refreshPlan } from "./plan.js";
+import { initNetStatus, probe, render as renderNet } from "./netstatus.js";
+import { refreshSessionList } from "./sessionlist.js";
 import { addPending, noteFor } from "./sessions.js";
 import { resetSession, save, state } from "./state.js";
+import { initSubmit, refreshSubmit } from "./submit.js";
 import { onSyncChange, startSync, syncNow } from "./sync.js";
 import { $, $$, banner, clearProblems, fmt, h, readValue, showProblems, table } from "./ui.js";
+import { keepAwake } from "./wakelock.js";
 
-const VIEWS = ["login", "setup", "plan", "observe", "results"];
+const VIEWS = ["login", "setup", "plan", "observe", "results", "sessions"];
 
 export function show(view) {
   for (const v of VIEWS) $(`#view-${v}`).hidden = v !== view;
   for (const b of $$("#tabs button")) b.setAttribute("aria-current", b.dataset.view === view ? "page" : "false");
   $("#tabs").hidden = view === "login";
   $("#logout").hidden = view === "login";
+  keepAwake(view === "observe");
   if (view !== "login") {
     state.view = view;
     save();
@@ -27,15 +32,11 @@ export function show(view) {
   if (view === "plan") refreshPlan();
   if (view === "observe") refreshObserve();
   if (view === "setup") refreshSetup();
+  if (view === "results") refreshSubmit();
+  if (view === "sessions") refreshSessionList(show);
 }
 
 // --- header ----------------------------------------------------------------------------
-
-function renderNet() {
-  const el = $("#net-status");
-  el.dataset.online = String(navigator.onLine);
-  el.textContent = navigator.onLine ? t("status.online") : t("status.offline");
-}
 
 export async function renderUnsynced(n) {
   const count = n ?? (await outbox.unsyncedCount());
@@ -60,6 +61,7 @@ async function measureClock() {
 
 function setNight(on) {
   document.body.classList.toggle("night", on);
+  document.documentElement.classList.toggle("night", on); // the page-wide red filter (night.js)
   $("#night").setAttribute("aria-pressed", String(on));
   localStorage.setItem("starcal.night", on ? "1" : "0");
 }
@@ -74,13 +76,13 @@ function initHeader() {
   });
   $("#night").addEventListener("click", () => setNight(!document.body.classList.contains("night")));
   setNight(localStorage.getItem("starcal.night") === "1");
-  $("#unsynced").addEventListener("click", () => syncNow());
+  $("#unsynced").addEventListener("click", () => { probe(); syncNow(); });
   $("#logout").addEventListener("click", () => {
     api.forgetLogin();
     show("login");
   });
-  window.addEventListener("online", () => { renderNet(); measureClock(); });
-  window.addEventListener("offline", renderNet);
+  initNetStatus();
+  window.addEventListener("online", () => measureClock());
   window.addEventListener("starcal:saved", () => renderUnsynced());
   onSyncChange((n, err) => {
     renderUnsynced(n);
@@ -102,6 +104,8 @@ function renderAll() {
   if (view === "plan") refreshPlan();
   if (view === "observe") refreshObserve();
   if (view === "setup") refreshSetup();
+  if (view === "results") refreshSubmit();
+  if (view === "sessions") refreshSessionList(show);
 }
 
 // --- sign-in ---------------------------------------------------------------------------
@@ -111,7 +115,18 @@ function initLogin() {
     ev.preventDefault();
     const form = $("#login-form");
     clearProblems(form);
-    const r = await api.login($("#login-username").value.trim(), $("#login-password").value);
+    const button = $("#login-submit");
+    button.disabled = true;
+    button.setAttribute("aria-busy", "true");
+    button.textContent = t("login.busy");
+    let r;
+    try {
+      r = await api.login($("#login-username").value.trim(), $("#login-password").value);
+    } finally {
+      button.disabled = false;
+      button.removeAttribute("aria-busy");
+      button.textContent = t("login.submit");
+    }
     if (!r.ok) {
       showProblems(form, r.status === 401 || r.status === 400 ? [{ field: null, message: t("login.failed") }] : r.problems);
       return;
@@ -227,6 +242,7 @@ function initSetup() {
     if (inst) body.instrument_id = Number(inst);
     const key = outbox.uuid();
     body.notes = noteFor(key);
+    body.started_at = clock.isoUtc(clock.nowMs()); // the tablet's instant, kept when created offline
     const r = await api.call("POST", "/api/v1/sessions", body);
     if (!r.ok && r.status !== 0) {
       if (r.status === 401) { banner(t("errors.auth")); show("login"); return; }
@@ -234,7 +250,7 @@ function initSetup() {
     }
     if (r.status === 0) addPending(key, body); // offline: created on the server by the next sync
     const id = r.ok ? r.data.id : null;
-    resetSession({ key, id, method, title: body.title, site, meteo, created_ms: Date.now() });
+    resetSession({ key, id, method, title: body.title, site, meteo, created_ms: Date.now(), started_at: body.started_at, status: "draft" });
     document.body.dataset.method = method;
     banner(id === null ? t("setup.pending") : t("setup.started", { id }));
     show(id === null ? "observe" : "plan");
@@ -291,8 +307,10 @@ async function boot() {
   initPlan();
   initObserve();
   initResults();
+  initSubmit();
+  document.addEventListener("starcal:reduced", (ev) => renderResult(ev.detail));
+  $("#sessions-refresh").addEventListener("click", () => refreshSessionList(show));
   for (const b of $$("#tabs button")) b.addEventListener("click", () => show(b.dataset.view));
-  renderNet();
   renderClock();
   renderUnsynced();
   if (state.session) document.body.dataset.method = state.session.method;

@@ -14,7 +14,10 @@ import { provisionalArc } from "./arcmath.js";
 import * as clock from "./clock.js";
 import * as outbox from "./outbox.js";
 import { starName } from "./plan.js";
+import { pointNow } from "./pointnow.js";
+import { checkReading, showWrongStar } from "./wrongstar.js";
 import { save, state } from "./state.js";
+import { FROZEN, statusText } from "./submit.js";
 import { lastError, syncNow } from "./sync.js";
 import { $, banner, clearProblems, fmt, h, readValue, showProblems, table } from "./ui.js";
 
@@ -90,9 +93,44 @@ function renderArcInstruction() {
   else next.textContent = t("observe.next_star", { i: e.index, target: starName(e.target) || "…" });
   next.dataset.role = e.role;
   next.dataset.target = e.target || "";
-  const where = e.role === "polaris" ? state.plan?.polaris : e.star;
-  $("#next-where").textContent = where ? t("observe.where", { az: fmt(where.azimuth_deg, 1), el: fmt(where.elevation_deg, 1) }) : "";
+  renderWhereNow(e);
   offerTarget(`${state.session.key}:arc:${state.arc.step}`, e.target);
+}
+
+/** The target's place at this instant (encoder reading once Polaris is sighted), live; the
+ *  plan's mid-window place when the ephemeris cannot give it. */
+function renderWhereNow(e = arcExpected()) {
+  const el = $("#next-where");
+  const eph = sessionEphemeris();
+  const target = e.role === "polaris" ? "Polaris" : e.target;
+  const polaris = [...rows].reverse().find((r) => isPolaris(r.data.target) && r.data.face !== "R")?.data || null;
+  const now = clock.nowMs();
+  const p = eph && target ? pointNow(eph, target, now, { polaris, meteo: state.session.meteo }) : null;
+  if (p) {
+    el.textContent = t(p.mode === "encoder" ? "point.encoder" : "point.true",
+      { az: fmt(p.azimuth_deg, 2), el: fmt(p.elevation_deg, 2), utc: polaris ? polaris.utc.slice(11, 19) : "" });
+    el.dataset.mode = p.mode;
+    el.dataset.az = String(p.azimuth_deg);
+    el.dataset.el = String(p.elevation_deg);
+    el.dataset.utc = clock.isoUtc(now);
+    return;
+  }
+  const where = e.role === "polaris" ? state.plan?.polaris : e.star;
+  el.textContent = where ? t("observe.where", { az: fmt(where.azimuth_deg, 1), el: fmt(where.elevation_deg, 1) }) : "";
+  el.dataset.mode = where ? "plan" : "";
+}
+
+/** Question a star reading far from its target's place (js/wrongstar.js), before the next one. */
+function checkWrongStar(s, record) {
+  const before = rows.filter((r) => r.seq < record.seq);
+  const polaris = [...before].reverse().find((r) => isPolaris(r.data.target) && r.data.face !== "R")?.data || null;
+  const result = record.data.face === "R" ? null : checkReading(sessionEphemeris(), record.data, polaris, s.meteo);
+  showWrongStar(s, record, result, async () => {
+    await syncNow();
+    await refreshObserve();
+    window.dispatchEvent(new CustomEvent("starcal:saved"));
+    scheduleLive();
+  });
 }
 
 function tickTimer() {
@@ -383,7 +421,7 @@ function renderSightings() {
       cells: [r.seq, r.data.target, r.data.utc.slice(11, 23), fmt(r.data.azimuth_deg, 4), fmt(r.data.elevation_deg, 4), r.data.face || "",
         r.data.group || "", r.synced ? "✓" : r.rejected ? rejectedCell(r) : "…"],
       r,
-    })), (x) => (x.r.rejected ? "flag" : ""));
+    })), (x) => (x.r.rejected ? "flag" : x.r.excluded ? "excluded" : ""));
 }
 
 function rejectedCell(r) {
@@ -412,7 +450,7 @@ async function renderObserve() {
   $("#observe-main").hidden = !s;
   if (!s) return;
   allRows = await outbox.listSightings(s.key);
-  rows = allRows.filter((r) => !r.rejected);
+  rows = allRows.filter((r) => !r.rejected && !r.excluded);
   const names = ["Polaris", ...(state.plan?.stars || []).map((x) => x.target)];
   $("#targets").replaceChildren(...names.map((n) => h("option", { value: n })));
   renderMark();
@@ -444,6 +482,9 @@ async function saveSightingInner() {
   const box = $("#observe-main");
   clearProblems(box);
   const s = state.session;
+  if (FROZEN.has(s.status)) {
+    return showProblems(box, [{ field: null, message: t("loop.frozen", { id: s.id, status: statusText(s.status) }) }]);
+  }
   const problems = [];
   const target = $("#obs-target").value.trim();
   if (!target) problems.push({ field: "target", message: t("errors.required") });
@@ -461,8 +502,11 @@ async function saveSightingInner() {
   rows.push(rec);
   allRows.push(rec);
   mark = null;
+  secondMark = null;
+  $("#remark-confirm").hidden = true;
   $("#obs-az").value = "";
   $("#obs-el").value = "";
+  $("#mark").focus(); // ready for the next sighting
   if (s.method === "arc_length") {
     if (!isPolaris(target)) {
       const p = lastPolaris();
@@ -492,17 +536,68 @@ async function saveSightingInner() {
   }
   allRows = await outbox.listSightings(s.key);
   renderSightings();
+  if (s.method === "arc_length") checkWrongStar(s, allRows.find((r) => r.client_id === rec.client_id) || rec);
   if (s.method === "arc_length") scheduleLive(); // a Polaris sighting can bracket the last pair too
   if (s.method === "equal_altitude" && (starCounts(state.ea.group).get(target) || 0) >= rules().perStarMin) scheduleLive();
 }
 
+/** A second Mark within this many seconds of an unsaved one asks before replacing it. */
+export const REMARK_ASK_S = 10;
+let secondMark = null; // the instant of a second Mark waiting for the crew's answer
+
+function takeMark(ms) {
+  mark = { ms };
+  secondMark = null;
+  $("#remark-confirm").hidden = true;
+  renderMark();
+  tickTimer();
+  const az = $("#obs-az");
+  az.focus(); // the readings come next: Enter moves on (azimuth → elevation → save)
+  az.select();
+}
+
+function onMark() {
+  const ms = clock.nowMs(); // the instant of the touch, whatever the answer below
+  if (mark && (ms - mark.ms) / 1000 < REMARK_ASK_S) {
+    secondMark = ms;
+    $("#remark-text").textContent = t("quick.remark", { s: ((ms - mark.ms) / 1000).toFixed(1) });
+    $("#remark-confirm").hidden = false;
+    $("#remark-keep").focus();
+    return;
+  }
+  takeMark(ms);
+}
+
 export function initObserve() {
-  $("#mark").addEventListener("click", () => {
-    mark = { ms: clock.nowMs() };
-    renderMark();
-    tickTimer();
+  $("#mark").addEventListener("click", onMark);
+  $("#remark-replace").addEventListener("click", () => takeMark(secondMark));
+  $("#remark-keep").addEventListener("click", () => {
+    secondMark = null;
+    $("#remark-confirm").hidden = true;
+    $("#obs-az").focus();
   });
-  $("#discard-mark").addEventListener("click", () => { mark = null; renderMark(); });
+  $("#obs-az").addEventListener("keydown", (ev) => {
+    if (ev.key !== "Enter") return;
+    ev.preventDefault();
+    $("#obs-el").focus();
+    $("#obs-el").select();
+  });
+  $("#obs-el").addEventListener("keydown", (ev) => {
+    if (ev.key !== "Enter") return;
+    ev.preventDefault();
+    saveSighting();
+  });
+  $("#obs-target").addEventListener("keydown", (ev) => {
+    if (ev.key !== "Enter") return;
+    ev.preventDefault();
+    $("#mark").focus();
+  });
+  $("#discard-mark").addEventListener("click", () => {
+    mark = null;
+    secondMark = null;
+    $("#remark-confirm").hidden = true;
+    renderMark();
+  });
   for (const b of document.querySelectorAll(".face")) b.addEventListener("click", () => setFace(b.dataset.face));
   $("#save-sighting").addEventListener("click", () => saveSighting());
   $("#skip-star").addEventListener("click", () => {
@@ -542,5 +637,8 @@ export function initObserve() {
     refreshObserve();
   });
   setInterval(() => { tickTimer(); tickCountdown(); }, 250);
+  setInterval(() => {
+    if (state.session?.method === "arc_length" && !$("#view-observe").hidden) renderWhereNow();
+  }, 1000);
   window.addEventListener("online", () => scheduleLive());
 }

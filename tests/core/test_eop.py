@@ -52,15 +52,6 @@ def test_override_replaces_tables_and_clears_flags():
     assert partial.out_of_range.all()  # polar motion still comes from past the table's end
 
 
-def test_applied_makes_astropy_use_our_values():
-    utc = Time(["2024-05-01T00:00:00", "2024-05-03T12:00:00"], scale="utc")
-    eo = eop.earth_orientation(utc, eop.EopOverride(0.3, 0.25, -0.15))
-    with eop.applied(eo, utc) as t:
-        xp, yp = iers.earth_orientation_table.get().pm_xy(t)
-        assert np.allclose(xp.to_value("arcsec"), 0.25) and np.allclose(yp.to_value("arcsec"), -0.15)
-        assert np.allclose(t.delta_ut1_utc, 0.3)
-
-
 def _shifted_finals(path: Path, dut1_shift_s: float) -> Path:
     """A copy of the bundled finals2000A with UT1−UTC (A and B columns) shifted."""
     out = []

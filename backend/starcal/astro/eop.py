@@ -13,17 +13,14 @@ astropy is told never to download (docs/design.md §3).
 
 from __future__ import annotations
 
-import contextlib
 import json
 import shutil
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
 
 import astropy.units as u
 import numpy as np
-from astropy.table import QTable
 from astropy.time import Time
 from astropy.utils import iers
 
@@ -88,8 +85,6 @@ class EarthOrientation:
     source: str
     sources: list[str]
     warnings: list[str] = field(default_factory=list)
-    _override: EopOverride | None = field(default=None, repr=False)
-    _eop_dir: Path | None = field(default=None, repr=False)
 
     def provenance(self) -> dict:
         """The report block every result carries (``eop``)."""
@@ -104,29 +99,6 @@ class EarthOrientation:
             "yp_arcsec": _scalar_or_range(self.yp_arcsec, one),
             "warnings": list(self.warnings),
         }
-
-    def resolved_table(self, utc: Time) -> QTable:
-        """A daily IERS table holding these values, for astropy's polar-motion lookup.
-
-        astropy reads xp, yp from its active IERS table, not from ``Time`` (docs/design.md §3);
-        this table makes it use ours: the same sources, overrides and edge clamping, on
-        whole-day nodes (astropy's IERS interpolation searches on the integer MJD).
-        """
-        mjd = np.atleast_1d(Time(utc, scale="utc").mjd)
-        nodes = np.arange(np.floor(mjd.min()) - 2.0, np.ceil(mjd.max()) + 3.0)
-        at_nodes = earth_orientation(
-            Time(nodes, format="mjd", scale="utc"), self._override, self._eop_dir
-        )
-        return iers.IERS_B(
-            {
-                "MJD": nodes * u.d,
-                "UT1_UTC": at_nodes.dut1_s * u.s,
-                "PM_x": at_nodes.xp_arcsec * u.arcsec,
-                "PM_y": at_nodes.yp_arcsec * u.arcsec,
-                "dX_2000A": np.zeros(nodes.size) * u.arcsec,
-                "dY_2000A": np.zeros(nodes.size) * u.arcsec,
-            }
-        )
 
 
 def _scalar_or_range(values: np.ndarray, one: bool) -> float | dict:
@@ -336,8 +308,6 @@ def _earth_orientation(
         source=source,
         sources=sources,
         warnings=warnings,
-        _override=override,
-        _eop_dir=eop_dir,
     )
 
 
@@ -350,16 +320,3 @@ def _assign(target: np.ndarray, todo: np.ndarray, ok: np.ndarray, values) -> Non
         return
     idx = np.flatnonzero(todo)[np.asarray(ok)]
     target.flat[idx] = np.asarray(values)[np.asarray(ok)]
-
-
-@contextlib.contextmanager
-def applied(eo: EarthOrientation, utc: Time) -> Iterator[Time]:
-    """Context in which astropy uses exactly ``eo``: yields ``utc`` carrying our UT1−UTC,
-    with our polar motion installed as astropy's active IERS table.
-
-    That table is process-global: one thread at a time (interactive astropy use). StarCal's
-    places never use this; they pass UT1−UTC, xp, yp to ERFA per call (:mod:`.astrom`)."""
-    t = Time(utc, scale="utc", precision=6)
-    t.delta_ut1_utc = np.broadcast_to(eo.dut1_s, np.shape(t.jd1))
-    with iers.earth_orientation_table.set(eo.resolved_table(t)):
-        yield t

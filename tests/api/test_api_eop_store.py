@@ -12,6 +12,7 @@ import io
 from contextlib import redirect_stderr, redirect_stdout
 from pathlib import Path
 
+import numpy as np
 import pytest
 from astropy.time import Time
 from astropy.utils import iers
@@ -175,3 +176,43 @@ def test_cli_eop_load_writes_the_store_the_api_reads(api, night, tmp_path, monke
         assert api.client.get("/api/v1/eop", headers=api.h("observer")).json()[0]["id"] == listed[0]["id"]
     finally:
         get_settings.cache_clear()
+
+
+def test_the_planner_uses_the_upload_in_use(api, night, tmp_path):
+    """The plan (and the tablet's ephemeris) uses the database's upload, as reductions do, also
+    in a second app process that did not receive the upload. With
+    UT1−UTC shifted by 0.2 s every ephemeris direction turns about the celestial pole by
+    θ = ω·0.2 s, i.e. moves by 2 cos δ sin(θ/2) (δ from the Az/El and the site's latitude)."""
+    site = night.doc["site"]
+    query = {"method": "arc_length", "latitude_deg": site["latitude_deg"],
+             "longitude_deg": site["longitude_deg"], "height_m": site["height_m"],
+             "start_utc": night.doc["sightings"][0]["utc"], "n_stars": 6}
+
+    other = Settings(data_dir=tmp_path / "other", database_url=api.settings.database_url,
+                     secret_key=api.settings.secret_key, warm_history_on_start=False)
+    database = Database(api.settings.database_url)
+    try:
+        with TestClient(create_app(other, database), raise_server_exceptions=False) as second:
+
+            def plan_with(shift_s: float) -> dict:
+                assert upload(api, finals(night, shift_s)).status_code == 201  # to the first app
+                r = second.post("/api/v1/planner", json=query, headers=api.h("observer"))
+                assert r.status_code == 200, r.text
+                return r.json()
+
+            shifted, plain = plan_with(0.2), plan_with(0.0)
+    finally:
+        database.dispose()
+    assert shifted["eop"]["source"] == "user"
+    for end in ("min", "max"):
+        assert shifted["eop"]["dut1_s"][end] == pytest.approx(plain["eop"]["dut1_s"][end] + 0.2, abs=1e-9)
+    theta = 0.2 * 1.00273781191135448 * 2 * np.pi / 86400.0
+    phi = np.radians(site["latitude_deg"])
+    for a, b in zip(shifted["ephemeris"]["targets"], plain["ephemeris"]["targets"], strict=True):
+        az1, el1 = np.radians(a["azimuth_deg"]), np.radians(a["elevation_deg"])
+        az2, el2 = np.radians(b["azimuth_deg"]), np.radians(b["elevation_deg"])
+        hav = np.sin((el1 - el2) / 2) ** 2 + np.cos(el1) * np.cos(el2) * np.sin((az1 - az2) / 2) ** 2
+        moved = 2 * np.arcsin(np.sqrt(hav))  # haversine: exact at small arcs
+        dec = np.arcsin(np.sin(phi) * np.sin(el2) + np.cos(phi) * np.cos(el2) * np.cos(az2))
+        # the ephemeris keeps 1e-9 deg (1.7e-11 rad); Polaris moves only 0.03 arcsec
+        np.testing.assert_allclose(moved, 2 * np.cos(dec) * np.sin(theta / 2), rtol=1e-3, atol=1e-10)

@@ -5,6 +5,7 @@ from __future__ import annotations
 import logging
 import math
 from dataclasses import dataclass
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -82,9 +83,17 @@ def reduction_context(request: Request, db: Session, catalog_id: int | None,
         from ...astro.stars import default_catalog
 
         catalog = default_catalog(settings.catalog_max_mag)
-    upload = eop_store.active_upload(db) if with_eop else None
-    eop_dir = eop_store.materialize(upload, settings.eop_dir / "uploads") if upload else None
+    upload, eop_dir = eop_in_use(request, db) if with_eop else (None, None)
     return ApiReductionContext(catalog=catalog, eop_dir=eop_dir, eop_upload=eop_store.upload_ref(upload))
+
+
+def eop_in_use(request: Request, db: Session) -> tuple[m.EopUpload | None, Path | None]:
+    """The EOP upload in use (the database's, the same in every process) and the directory its
+    table is kept in on this process (None: the bundled table only)."""
+    upload = eop_store.active_upload(db)
+    if upload is None:
+        return None, None
+    return upload, eop_store.materialize(upload, request.app.state.settings.eop_dir / "uploads")
 
 
 def end_lookups(db: Session) -> None:

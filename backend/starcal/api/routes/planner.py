@@ -7,7 +7,7 @@
   and, for equal altitude, the rule set's group limits the app warns against. The arc-length
   plan carries an ``ephemeris`` (topocentric unrefracted Az/El of Polaris and each planned
   star every 60 s, with the refraction model's inputs), from which the tablet computes
-  provisional pair residuals offline. Both plans use the server's EOP directory, as reductions do.
+  provisional pair residuals offline. Both plans use the EOP upload in use (the database's), as reductions do.
 """
 
 from __future__ import annotations
@@ -19,6 +19,7 @@ from typing import Annotated, Literal
 from astropy.time import Time
 from fastapi import APIRouter, Depends, Query, Request
 from pydantic import BaseModel, ConfigDict, Field, field_validator
+from sqlalchemy.orm import Session
 
 from ...astro.places import Site
 from ...astro.refraction import Meteo, standard_atmosphere
@@ -29,8 +30,9 @@ from ...planning import (
     plan_equal_altitude,
 )
 from ...standards import DEFAULT_RULE_SET, load_rule_set
-from ..deps import current_principal
+from ..deps import DbSession, current_principal
 from ..errors import ERROR_RESPONSES
+from ._common import end_lookups, eop_in_use
 
 router = APIRouter(prefix="/api/v1", tags=["planner"])
 
@@ -121,18 +123,21 @@ def _plan(body: PlanIn, eop_dir=None) -> dict:
 
 
 @router.post("/planner", responses=ERROR_RESPONSES)
-def plan_post(body: PlanIn, request: Request, who=Depends(current_principal)) -> dict:
+def plan_post(body: PlanIn, request: Request, db: DbSession, who=Depends(current_principal)) -> dict:
     """A plan for the body's site and start (see :mod:`starcal.planning`)."""
-    return _plan(body, _eop_dir(request))
+    return _plan(body, _eop_dir(request, db))
 
 
 @router.get("/planner", responses=ERROR_RESPONSES)
-def plan_get(params: Annotated[PlanIn, Query()], request: Request, who=Depends(current_principal)) -> dict:
+def plan_get(params: Annotated[PlanIn, Query()], request: Request, db: DbSession,
+             who=Depends(current_principal)) -> dict:
     """The same plan from query parameters (cacheable by URL in the service worker)."""
-    return _plan(params, _eop_dir(request))
+    return _plan(params, _eop_dir(request, db))
 
 
-def _eop_dir(request: Request):
-    """The user EOP directory reductions use (``settings.eop_dir``), when the app has settings."""
-    settings = getattr(request.app.state, "settings", None)
-    return getattr(settings, "eop_dir", None)
+def _eop_dir(request: Request, db: Session):
+    """The directory of the EOP upload in use, the database's as for reductions (None: the
+    bundled table); the lookup's transaction ends before the plan is computed."""
+    _upload, eop_dir = eop_in_use(request, db)
+    end_lookups(db)
+    return eop_dir

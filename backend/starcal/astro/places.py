@@ -4,7 +4,8 @@ Route: catalog → ``erfa.pmsafe`` (space motion to each instant) → astropy IC
 ``AltAz`` (IAU 2006/2000A, with diurnal aberration and polar motion) using astropy's
 ``ErfaAstromInterpolator`` so that thousands of distinct instants cost one ERFA call
 per 5-minute support point, not one per sighting (error < 1 µas). Refraction is then
-applied with ERFA's own formula (:mod:`.refraction`). Earth orientation comes from
+applied here, and only here, with the reduction's model (:mod:`.refraction_model`: ERFA's
+two-term formula by default, or the ray trace). Earth orientation comes from
 :mod:`.eop` and is carried into the result.
 """
 
@@ -20,7 +21,8 @@ from astropy.time import Time
 
 from . import eop as eop_mod
 from .catalog import Catalog, propagate
-from .refraction import Meteo, refract_rad, unrefract_rad
+from .refraction import Meteo, unrefract_rad
+from .refraction_model import RefractionModel
 
 #: Interpolation step of the ERFA astrometry parameters (astropy's documented default).
 INTERPOLATION_STEP = 300 * u.s
@@ -86,10 +88,12 @@ def observed_places(
     eo: eop_mod.EarthOrientation | None = None,
     override: eop_mod.EopOverride | None = None,
     eop_dir=None,
+    refraction: RefractionModel | None = None,
 ) -> ObservedPlaces:
     """Observed Az/El of ``stars[i]`` at ``utc[i]`` seen from ``site`` (one call for all N).
 
-    Without ``meteo`` the elevation is topocentric and unrefracted.
+    Without ``meteo`` the elevation is topocentric and unrefracted; with it, refracted by
+    ``refraction`` (default: ERFA's two-term model).
     """
     utc = Time(utc, scale="utc")
     eo = _resolve_eop(utc, eo, override, eop_dir)
@@ -102,7 +106,7 @@ def observed_places(
     if meteo is None:
         el_obs = el_true
     else:
-        el_obs = refract_rad(el_true, meteo)
+        el_obs = (refraction or RefractionModel()).refract_rad(el_true, meteo)
     return ObservedPlaces(az, el_obs, el_true, el_obs - el_true, eo)
 
 

@@ -49,6 +49,7 @@ from ..astro.spherical import ARCSEC_PER_RAD, arc_rad
 from ..astro.stars import resolve_targets
 from ..errors import InputError
 from ..exchange import Document
+from . import low_elevation
 from .common import Readings, ReductionContext, provenance
 from .faces import build_units, mean_direction, reduced_azimuth_rad
 from .pairing import PAIRINGS, Pairs, pair_units
@@ -83,7 +84,7 @@ def options_of(doc: Document) -> tuple[dict, list[str]]:
     """The method options with defaults, validated; unknown option names become warnings."""
     opts = {**OPTION_DEFAULTS, **doc.options}
     warnings = [f"option {k!r} is not an arc_length option and was ignored"
-                for k in doc.options if k not in OPTION_DEFAULTS]
+                for k in doc.options if k not in OPTION_DEFAULTS and k not in low_elevation.OPTIONS]
     if opts["mode"] not in (None, *MODES):
         raise InputError(f"unknown mode {opts['mode']!r}: use 'compensated' or 'classic'", "options.mode")
     if opts["pairing"] not in PAIRINGS:
@@ -347,7 +348,6 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
 def _pointing_fit(night: _Night, units, pairs: Pairs, ev: dict, terms: list[str]) -> dict:
     """Research mode: TPOINT terms from the pairs' d − K (:mod:`.arc_pointing`), with each end's
     face factor (CA, NPAE, IE reverse on face right) and refraction slope ∂E_free/∂E_read."""
-    from ..astro.refraction import unrefract_rad
     from .arc_pointing import fit_arc_terms
 
     def ends(values):  # per reading → per unit (face mean) → per pair end (Polaris interpolated)
@@ -358,7 +358,8 @@ def _pointing_fit(night: _Night, units, pairs: Pairs, ev: dict, terms: list[str]
     h = 1e-6
     r = night.r
     el_read = r.elevation_obs_rad
-    rate = (unrefract_rad(el_read + h, r.meteo) - unrefract_rad(el_read - h, r.meteo)) / (2 * h)
+    unrefract = r.refraction_model.unrefract_rad
+    rate = (unrefract(el_read + h, r.meteo) - unrefract(el_read - h, r.meteo)) / (2 * h)
     face = np.array([-1.0 if f == "R" else 1.0 for f in night.faces])
     p_face, s_face = ends(face)
     p_rate, s_rate = ends(rate)

@@ -14,18 +14,19 @@ from ..astro import eop as eop_mod
 from ..astro.catalog import Catalog
 from ..astro.refraction import (
     DEFAULT_WAVELENGTH_UM,
-    MODEL_NAME,
     STANDARD_RELATIVE_HUMIDITY,
     Meteo,
     standard_atmosphere,
-    unrefract_rad,
 )
+from ..astro.refraction_model import RefractionModel
 from ..astro.stars import default_catalog, resolve_targets
 from ..errors import InputError, Problem
 from ..exchange import Document, SightingIn
+from . import low_elevation
+from .low_elevation import ElevationLimits
 
-#: Readings below this elevation are refused: refraction is too uncertain there.
-MIN_ELEVATION_DEG = 5.0
+#: how refraction meets the readings, unless a method says otherwise (provenance)
+UNREFRACT_MODE = "removed from each reading with its own meteo (observed -> vacuum elevation)"
 
 
 @dataclass
@@ -54,7 +55,11 @@ class Readings:
     meteo: Meteo
     utc: Time | None
     eo: eop_mod.EarthOrientation | None
-    notes: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)  # meteo fallbacks and low-elevation warnings
+    refraction_model: RefractionModel = field(default_factory=RefractionModel)
+    limits: ElevationLimits = field(default_factory=ElevationLimits)
+    low_elevation: list[dict] = field(default_factory=list)
+    meteo_notes: list[str] = field(default_factory=list)
 
 
 def eop_override(doc: Document) -> eop_mod.EopOverride | None:
@@ -120,12 +125,10 @@ def prepare(
     if index.size == 0:
         raise InputError("every sighting is excluded: nothing to reduce", "sightings")
     rows = [doc.sightings[i] for i in index]
-    problems = [
-        Problem(f"sightings[{i}].elevation_deg",
-                f"{s.elevation_deg:g}° is below {MIN_ELEVATION_DEG:g}°: refraction is too "
-                "uncertain there; sight stars higher than 5° (or exclude this reading)")
-        for i, s in zip(index, rows, strict=True) if s.elevation_deg < MIN_ELEVATION_DEG
-    ]
+    model, limits = low_elevation.settings(doc)
+    meteo, meteo_notes = meteo_for(doc, rows)
+    el_obs = np.radians([s.elevation_deg for s in rows])
+    problems = low_elevation.refused(model, limits, [f"sightings[{i}]" for i in index], el_obs, meteo)
     targets = [s.target for s in rows]
     try:
         stars = resolve_targets(targets, ctx.catalog, field="sightings[{i}].target")
@@ -139,9 +142,10 @@ def prepare(
         stars = None
     if problems:
         raise InputError.collect(problems)
-    meteo, notes = meteo_for(doc, rows)
-    el_obs = np.radians([s.elevation_deg for s in rows])
-    el = unrefract_rad(el_obs, meteo)
+    el = model.unrefract_rad(el_obs, meteo)
+    low, low_warnings = low_elevation.low_readings(
+        model, limits, [f"sightings[{doc.source_index(int(i))}]" for i in index],
+        [str(stars.label[k] or targets[k]) for k in range(len(targets))], el_obs, el_obs - el, meteo)
     utc = times_of(rows, index, need_utc)
     eo = eop_mod.earth_orientation(utc, eop_override(doc), ctx.eop_dir) if utc is not None else None
     return Readings(
@@ -155,22 +159,31 @@ def prepare(
         meteo=meteo,
         utc=utc,
         eo=eo,
-        notes=notes,
+        notes=meteo_notes + low_warnings,
+        refraction_model=model,
+        limits=limits,
+        low_elevation=low,
+        meteo_notes=meteo_notes,
     )
 
 
-def provenance(ctx: ReductionContext, readings: Readings, **extra) -> dict:
-    """The ``provenance`` block of every report."""
+def provenance(ctx: ReductionContext, readings: Readings, refraction_mode: str = UNREFRACT_MODE,
+               **extra) -> dict:
+    """The ``provenance`` block of every report: catalog, EOP, the refraction model and mode,
+    the elevation limits and the low readings with their refraction-model uncertainty."""
     cat = readings.stars
     out = {
         "software": f"starcal {__version__}",
         "catalog": {"name": cat.name, "description": cat.description},
         "eop": readings.eo.provenance() if readings.eo is not None else None,
         "refraction": {
-            "model": MODEL_NAME,
-            "mode": "removed from each reading with its own meteo",
+            **readings.refraction_model.describe(),
+            "mode": refraction_mode,
             "wavelength_um": sorted({float(w) for w in np.atleast_1d(readings.meteo.wavelength_um)}),
-            "notes": list(readings.notes),
+            "min_elevation_deg": readings.limits.min_elevation_deg,
+            "warn_elevation_deg": readings.limits.warn_elevation_deg,
+            "low_elevation": list(readings.low_elevation),
+            "notes": list(readings.meteo_notes),
         },
     }
     out.update(extra)

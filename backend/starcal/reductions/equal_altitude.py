@@ -48,7 +48,7 @@ from ..astro.spherical import ARCSEC_PER_RAD
 from ..errors import InputError, Problem
 from ..exchange import Document
 from ..standards import RuleSet, difference_limit, load_rule_set
-from . import least_squares
+from . import least_squares, low_elevation
 from .common import Readings, ReductionContext, provenance
 from .skipping import prepare_skipping
 
@@ -71,6 +71,7 @@ OPTIONS = {
     "max_group_span_h": "longest span of one group accepted as input (default 12 h)",
     "skip_bad_sightings": "leave out sightings with bad fields and list them (CLI --skip-bad; "
                           "reductions.skipping)",
+    **low_elevation.OPTIONS,
 }
 _MAX_ITERATIONS = 30
 _CONVERGED_RAD = 1e-11

@@ -20,11 +20,12 @@ from ..astro.places import Site, observed_places
 from ..astro.spherical import ARCSEC_PER_RAD, wrap_pi
 from ..errors import InputError
 from ..exchange import Document
+from . import low_elevation
 from .common import ReductionContext, provenance
 from .faces import reduced_azimuth_rad
 from .skipping import prepare_skipping
 
-OPTIONS = ("skip_bad_sightings",)
+OPTIONS = ("skip_bad_sightings", *low_elevation.OPTIONS)
 
 
 def _stats(daz: np.ndarray, de: np.ndarray) -> dict:
@@ -57,7 +58,7 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
     warnings = [f"option {k!r} is not a time_angle option and was ignored"
                 for k in doc.options if k not in OPTIONS]
     doc, r, skipped = prepare_skipping(doc, ctx, need_utc=True)
-    places = observed_places(r.stars, r.utc, site, meteo=r.meteo, eo=r.eo)
+    places = observed_places(r.stars, r.utc, site, meteo=r.meteo, eo=r.eo, refraction=r.refraction_model)
     faces = [doc.sightings[i].face or "L" for i in r.index]
     az_read = reduced_azimuth_rad(r.azimuth_rad, faces)
     daz = wrap_pi(az_read - places.azimuth_rad) * np.cos(places.elevation_rad) * ARCSEC_PER_RAD
@@ -95,6 +96,8 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
         "warnings": warnings,
         "provenance": provenance(
             ctx, r, site_approximate=False,
+            refraction_mode="added to each computed place with the reading's meteo (vacuum -> observed "
+                            "elevation; the ray trace inverted by fixed-point iteration)",
             theory="observed places: astropy AltAz (IAU 2006/2000A, diurnal aberration, polar motion), "
                    "refracted with each reading's meteo",
         ),

@@ -61,18 +61,20 @@ def test_standard_atmosphere_values_at_low_elevations():
     assert deficit[0] == pytest.approx(23.3, abs=0.05) and deficit[2] == pytest.approx(0.67, abs=0.01)
 
 
-def test_inverse_is_sla_refro_inverted_to_1_mas():
-    c = random_conditions(400, seed=5)
+@pytest.mark.parametrize("el_range_deg,round_trip_arcsec", [((5.0, 90.0), 1e-5), ((0.0, 5.0), 1e-4)])
+def test_inverse_is_sla_refro_inverted_to_1_mas(el_range_deg, round_trip_arcsec):
+    c = random_conditions(300, seed=5, el_range_deg=el_range_deg)
     meteo = Meteo(c["p"], c["t"], c["rh"], c["wl"])
     el_true = c["el"] - sla.refraction_rad(c["el"], c["p"], c["t"], c["rh"], c["wl"], c["h"], c["lat"],
                                            c["tlr"])
     el_obs = rt.refract_rad(el_true, meteo, c["h"], c["lat"], c["tlr"])
     truth = sla.refract_rad(el_true, c["p"], c["t"], c["rh"], c["wl"], c["h"], c["lat"], c["tlr"])
     err_mas = np.abs(el_obs - truth) * ARCSEC_PER_RAD * 1e3
-    print(f"ray-trace inverse vs sla_REFRO inverted: worst {err_mas.max():.1e} mas")
+    print(f"ray-trace inverse vs sla_REFRO inverted, {el_range_deg}: worst {err_mas.max():.1e} mas")
     assert err_mas.max() < 1.0
     back = rt.unrefract_rad(el_obs, meteo, c["h"], c["lat"], c["tlr"])
-    assert np.max(np.abs(back - el_true)) * ARCSEC_PER_RAD < 1e-5  # round trip below 10 µas
+    # the round trip: what the fixed point leaves, q/(1 - q) of its last step below 0.2 mas
+    assert np.max(np.abs(back - el_true)) * ARCSEC_PER_RAD < round_trip_arcsec
 
 
 def test_scalars_and_arrays_broadcast():

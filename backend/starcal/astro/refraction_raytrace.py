@@ -17,7 +17,7 @@ uses adaptive Simpson: 16 nodes match its 16,384-strip limit to 0.01 µas, where
 strips are off by 0.7 mas), all rows at once (arrays rows × nodes); r at every node by
 Newton's method on n(r)·r = k / sin z.
 ``refraction_of_observed_rad`` is the direct form (observed → vacuum, as sla_REFRO);
-``refract_rad`` inverts it by fixed-point iteration, E_obs = E_true + R(E_obs), to < 1 µas.
+``refract_rad`` inverts it by fixed-point iteration, E_obs = E_true + R(E_obs), to < 0.01 mas at 5°.
 """
 
 from __future__ import annotations
@@ -33,7 +33,7 @@ MODEL_NAME = ("ray trace, Hohenkerk & Sinclair (1985) as SLALIB sla_REFRO (polyt
 DEFAULT_LAPSE_RATE_K_M = 0.0065
 #: Gauss–Legendre nodes per layer (troposphere, stratosphere)
 NODES = 16
-_NEWTON_STEPS = 5
+_NEWTON_STEPS = 4  # from r = k / sin z: 3 steps reach 0.001 µas
 _R_GAS = 8314.32  # universal gas constant, J/(kmol K) (Murray 1983)
 _M_DRY = 28.9644  # molecular weight of dry air
 _M_WATER = 18.0152  # molecular weight of water vapour
@@ -43,7 +43,7 @@ _TROPOPAUSE_M = 11000.0
 _TOP_M = 80000.0
 _MAX_ZENITH_RAD = np.radians(93.0)
 _MIN_ZENITH_RAD = 1e-9
-_FIXED_POINT_TOL_RAD = 1e-10
+_FIXED_POINT_TOL_RAD = 1e-9
 _FIXED_POINT_MAX = 30
 
 
@@ -88,7 +88,8 @@ class _Atmosphere:
         """(T, n, r·dn/dr) of the polytropic troposphere at radius ``r``."""
         t = np.clip(self.t0 - self.alpha * (r - self.r0), 100.0, 320.0)
         tau = t / self.t0
-        dry, wet = tau ** self.gamma_m2, tau ** (_DELTA - 2.0)
+        log_tau = np.log(tau)
+        dry, wet = np.exp(self.gamma_m2 * log_tau), np.exp((_DELTA - 2.0) * log_tau)
         n = 1.0 + (self.c1 * dry - self.c2 * wet) * tau
         return t, n, r * (-self.c3 * dry + self.c4 * wet)
 
@@ -153,8 +154,9 @@ def unrefract_rad(elevation_obs_rad, meteo: Meteo, height_m=0.0, latitude_rad=np
 def refract_rad(elevation_true_rad, meteo: Meteo, height_m=0.0, latitude_rad=np.pi / 4,
                 lapse_rate_k_m=DEFAULT_LAPSE_RATE_K_M) -> np.ndarray:
     """Vacuum elevation → observed elevation [rad]: E = E_true + R(E), fixed-point iteration
-    over all rows at once from the two-term model's E until no row moves by more than 1e-12 rad
-    (0.2 µas); it contracts by |dR/dE| (0.02 at 5°) per step."""
+    over all rows at once from the two-term model's E until no row moves by more than 1e-9 rad
+    (0.2 mas). Each step contracts the error by q = |dR/dE| (0.025 at 5°, 0.3 at the horizon),
+    so what is left is q/(1 − q) of the last step: < 0.01 mas at 5°, < 0.1 mas at 0°."""
     e_true = np.asarray(elevation_true_rad, dtype=float)
     e = two_term.refract_rad(e_true, meteo)
     for _ in range(_FIXED_POINT_MAX):

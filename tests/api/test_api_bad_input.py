@@ -91,6 +91,10 @@ def test_bad_sightings_are_refused_naming_the_field(api, sess, content, field):
                             "sightings": [{"target": "Vega", "azimuth_deg": 1, "elevation_deg": 40}]},
      "sightings[0].utc"),
     ("/api/v1/reductions", {"method": "levitation", "sightings": [GOOD]}, "method"),
+    ("/api/v1/reductions", {"method": "arc_length", "sightings": [GOOD, {**GOOD, "elevation_deg": 4.2}]},
+     "sightings[1].elevation_deg"),
+    ("/api/v1/reductions", {"method": "arc_length", "options": {"refraction_model": "bennett"},
+                            "sightings": [GOOD]}, "options.refraction_model"),
 ])
 def test_bad_bodies_name_the_field(api, path, body, field):
     r = api.client.post(path, json=body, headers=api.h("observer"))

@@ -184,3 +184,20 @@ def test_arc_length_raytrace_removes_sla_refro_from_each_reading():
     assert np.max(np.abs(d_minus_k - night.truth_diff_arcsec)) < 0.003
     assert rep["pointing_error_arcsec"] == pytest.approx(night.truth_delta_arcsec, abs=0.002)
     assert rep["provenance"]["refraction"]["name"] == "raytrace"
+
+
+def test_low_readings_are_named_by_their_position_in_the_submitted_document():
+    """After a lenient parse drops sightings[1] and skip_bad_sightings drops the 3° reading,
+    the warning still names the file's own sightings[5]."""
+    doc, _, _ = time_angle_doc({"skip_bad_sightings": True})
+    for s in doc["sightings"]:
+        s["elevation_deg"] = max(s["elevation_deg"], 20.0)
+    doc["sightings"][1]["elevation_deg"] = 200.0  # out of range: dropped by the parse
+    doc["sightings"][3]["elevation_deg"] = 3.0  # below 5°: skipped by the reduction
+    doc["sightings"][5]["elevation_deg"] = 12.0
+    rep = time_angle.reduce(parse_document(doc, skip_bad=True), CTX)
+    skipped = [s["field"] for s in rep["skipped"]]
+    assert skipped == ["sightings[1].elevation_deg", "sightings[3].elevation_deg"]
+    assert "below 5°, the minimum elevation" in rep["skipped"][1]["message"]
+    assert [x["field"] for x in rep["provenance"]["refraction"]["low_elevation"]] == ["sightings[5]"]
+    assert sum(w.startswith("sightings[5] (") for w in rep["warnings"]) == 1

@@ -65,6 +65,11 @@ def main() -> None:
     r3 = rt.refraction_of_observed_rad(grid, STANDARD) * ARCSEC_PER_RAD
     for e, a, b in zip(np.degrees(grid), r2, r3, strict=True):
         print(f"| {e:.0f}° | {a:.3f}\" | {b:.3f}\" | {b - a:+.3f}\" |")
+    mas = ARCSEC_PER_RAD * 1e3
+    trip2 = (two_term.unrefract_rad(two_term.refract_rad(grid, STANDARD), STANDARD) - grid) * mas
+    trip3 = (rt.unrefract_rad(rt.refract_rad(grid, STANDARD), STANDARD) - grid) * mas
+    print("forward then inverse (mas): two-term " + ", ".join(f"{x:+.1f}" for x in trip2)
+          + "; ray trace " + ", ".join(f"{x:+.4f}" for x in trip3))
 
 
 if __name__ == "__main__":

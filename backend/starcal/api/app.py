@@ -2,7 +2,7 @@
 
 Routers live in :mod:`starcal.api.routes`, one module per resource, each exposing
 ``router``; :data:`ROUTERS` lists them in order (add your module's name there). The
-static frontend (repository ``frontend/`` or ``settings.frontend_dir``) is mounted at
+static frontend (:func:`starcal.resources.frontend_dir` or ``settings.frontend_dir``) is mounted at
 ``/`` after the API, plotly.js from the plotly package at ``/vendor/plotly.min.js`` and
 Swagger UI from the swagger-ui-bundle package under ``/vendor/swagger-ui`` (sites are
 offline: no CDN).
@@ -23,11 +23,12 @@ from fastapi.openapi.docs import get_swagger_ui_html
 from fastapi.responses import FileResponse, HTMLResponse, JSONResponse
 from fastapi.staticfiles import StaticFiles
 
-from .. import __version__
+from .. import __version__, resources
 from ..config import Settings, get_settings
 from ..db.session import Database
 from . import errors
 from .body import BodyLimit
+from .request_id import RequestId
 from .security import secret_key
 
 #: router modules under starcal.api.routes, included in this order under their own prefixes
@@ -38,11 +39,8 @@ ROUTERS = (
     "history", "review", "exports",
 )
 
-REPO = Path(__file__).resolve().parents[3]
-
-
 def frontend_dir(settings: Settings) -> Path:
-    return Path(settings.frontend_dir) if settings.frontend_dir else REPO / "frontend"
+    return Path(settings.frontend_dir) if settings.frontend_dir else resources.frontend_dir()
 
 
 def plotly_js() -> Path | None:
@@ -162,6 +160,7 @@ def create_app(settings: Settings | None = None, database: Database | None = Non
     app.state.secret_key = secret_key(settings)
     errors.install(app)
     app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes)
+    app.add_middleware(RequestId)  # outermost: every answer, and every log line, has an id
     for name in ROUTERS:
         module = importlib.import_module(f"{__package__}.routes.{name}")
         app.include_router(module.router)

@@ -12,11 +12,11 @@ from starlette.concurrency import run_in_threadpool
 
 from ...db import repo
 from ...exchange import parse_document, wants_skip_bad
+from .. import stored_pointing_models as pointing_models
 from ..body import read_json
 from ..deps import CurrentUser, DbSession
 from ..errors import ERROR_RESPONSES
 from ..schemas import Method, QueryId, ReductionHistoryItem, Status
-from . import pointing_models
 from ._common import reduction_context, run_reduction
 
 router = APIRouter(prefix="/api/v1/reductions", tags=["reductions"], responses=ERROR_RESPONSES)
@@ -25,7 +25,7 @@ _DOCUMENT_BODY = {
     "requestBody": {
         "required": True,
         "content": {"application/json": {"schema": {"$ref": "#/components/schemas/Document"}}},
-        "description": "An exchange document (format starcal-observations/1, DESIGN §4)",
+        "description": "An exchange document (format starcal-observations/1, docs/design.md §4)",
     }
 }
 

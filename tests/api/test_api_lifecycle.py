@@ -134,7 +134,8 @@ def test_four_eyes_own_session_and_own_station_key(api, night):
     # are minted through the API is the accounts' business)
     with api.database.session() as s:
         sup = SimpleNamespace(user_id=api.users["supervisor"], username="supervisor", api_key_id=None)
-        row, key = repo.create_api_key(s, sup, s.get(m.User, api.users["observer"]), "station 9")
+        row, key = repo.create_api_key(s, sup, s.get(m.User, api.users["observer"]), "station 9",
+                                       scope="account")  # it reduces too, not only ingests
         prefix = row.prefix
         s.commit()
     via_key = recorded(api, night, headers={"X-API-Key": key})

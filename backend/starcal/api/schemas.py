@@ -11,7 +11,7 @@ from fastapi import Path, Query
 from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
 from pydantic_core import PydanticCustomError
 
-from ..exchange import CalendarDate, EopIn, SiteIn, UtcInstant
+from ..exchange import CalendarDate, CameraIn, EopIn, SiteIn, UtcInstant
 
 Role = Literal["observer", "supervisor", "admin"]
 Method = Literal["arc_length", "time_angle", "equal_altitude"]
@@ -220,6 +220,8 @@ class InstrumentIn(InstrumentLimits):
     model: str = Field(default="", max_length=200)
     owner: str = Field(default="", max_length=200)
     notes: str = Field(default="", max_length=5000)
+    camera: CameraIn | None = Field(default=None, description="Tracking camera, for miss distances "
+                                    "(docs/station_software.md)")
 
 
 class InstrumentPatch(InstrumentLimits):
@@ -229,6 +231,7 @@ class InstrumentPatch(InstrumentLimits):
     model: str | None = Field(default=None, max_length=200)
     owner: str | None = Field(default=None, max_length=200)
     notes: str | None = Field(default=None, max_length=5000)
+    camera: CameraIn | None = None
 
 
 class InstrumentOut(Out):
@@ -238,6 +241,7 @@ class InstrumentOut(Out):
     model: str
     owner: str
     notes: str
+    camera: dict[str, Any] | None = None
     created_at: datetime
     arc_pointing_error_max_arcsec: float | None = None
     arc_sigma_max_arcsec: float | None = None

@@ -24,7 +24,7 @@ from ..errors import InputError
 
 #: command modules (starcal.cli.<name>), each defining ``register(subparsers)``
 COMMANDS = ("serve", "observe", "eop", "catalog", "reduce", "pointing", "personal_equation", "backup",
-            "user")
+            "user", "push")
 
 
 class _Parser(argparse.ArgumentParser):

@@ -23,7 +23,9 @@ from ..astro.stars import default_catalog, resolve_targets
 from ..errors import InputError, Problem
 from ..exchange import Document, SightingIn
 from . import low_elevation
+from .bursts import screen_document
 from .low_elevation import ElevationLimits
+from .miss_distance import corrected_readings_deg
 
 #: how refraction meets the readings, unless a method says otherwise (provenance)
 UNREFRACT_MODE = "removed from each reading with its own meteo (observed -> vacuum elevation)"
@@ -56,6 +58,8 @@ class Readings:
     utc: Time | None
     eo: eop_mod.EarthOrientation | None
     notes: list[str] = field(default_factory=list)  # meteo fallbacks and low-elevation warnings
+    miss_distance: dict | None = None  # how the readings were corrected by the tracker's offsets
+    bursts: dict | None = None  # frame bursts: per-burst mean, scatter, count, rejected frames
     refraction_model: RefractionModel = field(default_factory=RefractionModel)
     limits: ElevationLimits = field(default_factory=ElevationLimits)
     low_elevation: list[dict] = field(default_factory=list)
@@ -125,10 +129,14 @@ def prepare(
     if index.size == 0:
         raise InputError("every sighting is excluded: nothing to reduce", "sightings")
     rows = [doc.sightings[i] for i in index]
+    bursts = None
+    if any(s.burst is not None for s in rows):  # frame bursts: outlying frames rejected first
+        keep, bursts = screen_document(doc, rows, index, *corrected_readings_deg(doc, rows, index)[:2])
+        index, rows = index[keep], [r for r, k in zip(rows, keep, strict=True) if k]
     model, limits = low_elevation.settings(doc)
     meteo, meteo_notes = meteo_for(doc, rows)
-    el_obs = np.radians([s.elevation_deg for s in rows])
-    problems = low_elevation.refused(model, limits, [f"sightings[{i}]" for i in index], el_obs, meteo)
+    el_read = np.radians([s.elevation_deg for s in rows])  # as read: refused before any correction
+    problems = low_elevation.refused(model, limits, [f"sightings[{i}]" for i in index], el_read, meteo)
     targets = [s.target for s in rows]
     try:
         stars = resolve_targets(targets, ctx.catalog, field="sightings[{i}].target")
@@ -142,6 +150,8 @@ def prepare(
         stars = None
     if problems:
         raise InputError.collect(problems)
+    az_deg, el_deg, miss = corrected_readings_deg(doc, rows, index)  # the tracker's miss distance
+    el_obs = np.radians(el_deg)
     el = model.unrefract_rad(el_obs, meteo)
     low, low_warnings = low_elevation.low_readings(
         model, limits, [f"sightings[{doc.source_index(int(i))}]" for i in index],
@@ -152,7 +162,7 @@ def prepare(
         index=index,
         targets=targets,
         stars=stars,
-        azimuth_rad=np.radians([s.azimuth_deg for s in rows]) % (2 * np.pi),
+        azimuth_rad=np.radians(az_deg) % (2 * np.pi),
         elevation_obs_rad=el_obs,
         elevation_rad=el,
         refraction_rad=el_obs - el,
@@ -160,6 +170,8 @@ def prepare(
         utc=utc,
         eo=eo,
         notes=meteo_notes + low_warnings,
+        miss_distance=miss,
+        bursts=bursts,
         refraction_model=model,
         limits=limits,
         low_elevation=low,
@@ -186,5 +198,9 @@ def provenance(ctx: ReductionContext, readings: Readings, refraction_mode: str =
             "notes": list(readings.meteo_notes),
         },
     }
+    if readings.miss_distance is not None:
+        out["miss_distance"] = readings.miss_distance
+    if readings.bursts is not None:
+        out["bursts"] = readings.bursts
     out.update(extra)
     return out

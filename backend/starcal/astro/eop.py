@@ -13,27 +13,25 @@ astropy is told never to download (docs/design.md §3).
 
 from __future__ import annotations
 
-import contextlib
 import json
 import shutil
-import warnings as warnings_mod
-from collections.abc import Iterator
 from dataclasses import dataclass, field
 from datetime import UTC, datetime
 from pathlib import Path
 
 import astropy.units as u
 import numpy as np
-from astropy.table import QTable
 from astropy.time import Time
 from astropy.utils import iers
-from erfa import ErfaWarning
 
 from ..errors import InputError
 
 iers.conf.auto_download = False
 iers.conf.auto_max_age = None
-iers.conf.iers_degraded_accuracy = "warn"
+# StarCal asks the tables for instants past their end on purpose and states that fact itself
+# (``warnings`` of every result); astropy's own warning would need the process-global warning
+# filters changed during each computation, which concurrent reductions must not do.
+iers.conf.iers_degraded_accuracy = "ignore"
 
 #: astropy IERS status codes
 _MEASURED = (iers.FROM_IERS_B, iers.FROM_IERS_A)
@@ -87,8 +85,6 @@ class EarthOrientation:
     source: str
     sources: list[str]
     warnings: list[str] = field(default_factory=list)
-    _override: EopOverride | None = field(default=None, repr=False)
-    _eop_dir: Path | None = field(default=None, repr=False)
 
     def provenance(self) -> dict:
         """The report block every result carries (``eop``)."""
@@ -103,29 +99,6 @@ class EarthOrientation:
             "yp_arcsec": _scalar_or_range(self.yp_arcsec, one),
             "warnings": list(self.warnings),
         }
-
-    def resolved_table(self, utc: Time) -> QTable:
-        """A daily IERS table holding these values, for astropy's polar-motion lookup.
-
-        astropy reads xp, yp from its active IERS table, not from ``Time`` (docs/design.md §3);
-        this table makes it use ours: the same sources, overrides and edge clamping, on
-        whole-day nodes (astropy's IERS interpolation searches on the integer MJD).
-        """
-        mjd = np.atleast_1d(Time(utc, scale="utc").mjd)
-        nodes = np.arange(np.floor(mjd.min()) - 2.0, np.ceil(mjd.max()) + 3.0)
-        at_nodes = earth_orientation(
-            Time(nodes, format="mjd", scale="utc"), self._override, self._eop_dir
-        )
-        return iers.IERS_B(
-            {
-                "MJD": nodes * u.d,
-                "UT1_UTC": at_nodes.dut1_s * u.s,
-                "PM_x": at_nodes.xp_arcsec * u.arcsec,
-                "PM_y": at_nodes.yp_arcsec * u.arcsec,
-                "dX_2000A": np.zeros(nodes.size) * u.arcsec,
-                "dY_2000A": np.zeros(nodes.size) * u.arcsec,
-            }
-        )
 
 
 def _scalar_or_range(values: np.ndarray, one: bool) -> float | dict:
@@ -237,13 +210,10 @@ def earth_orientation(
 ) -> EarthOrientation:
     """UT1−UTC and polar motion at each instant of ``utc`` (vectorized).
 
-    astropy's own range warnings are silenced here: StarCal states the same fact in
-    ``warnings``, which every report carries.
+    The values are plain arrays owned by the result: :mod:`.places` passes them to ERFA with
+    each call, so concurrent reductions with different tables or overrides stay independent.
     """
-    with warnings_mod.catch_warnings():
-        warnings_mod.simplefilter("ignore", iers.IERSDegradedAccuracyWarning)
-        warnings_mod.simplefilter("ignore", ErfaWarning)
-        return _earth_orientation(utc, override, eop_dir)
+    return _earth_orientation(utc, override, eop_dir)
 
 
 def _earth_orientation(
@@ -338,8 +308,6 @@ def _earth_orientation(
         source=source,
         sources=sources,
         warnings=warnings,
-        _override=override,
-        _eop_dir=eop_dir,
     )
 
 
@@ -352,13 +320,3 @@ def _assign(target: np.ndarray, todo: np.ndarray, ok: np.ndarray, values) -> Non
         return
     idx = np.flatnonzero(todo)[np.asarray(ok)]
     target.flat[idx] = np.asarray(values)[np.asarray(ok)]
-
-
-@contextlib.contextmanager
-def applied(eo: EarthOrientation, utc: Time) -> Iterator[Time]:
-    """Context in which astropy uses exactly ``eo``: yields ``utc`` carrying our UT1−UTC,
-    with our polar motion installed as astropy's active IERS table."""
-    t = Time(utc, scale="utc", precision=6)
-    t.delta_ut1_utc = np.broadcast_to(eo.dut1_s, np.shape(t.jd1))
-    with iers.earth_orientation_table.set(eo.resolved_table(t)):
-        yield t

@@ -107,8 +107,8 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
             ctx, r, site_approximate=False,
             refraction_mode="added to each computed place with the reading's meteo (vacuum -> observed "
                             "elevation; the ray trace inverted by fixed-point iteration)",
-            theory="observed places: astropy AltAz (IAU 2006/2000A, diurnal aberration, polar motion), "
-                   "refracted with each reading's meteo",
+            theory="observed places: ERFA apco/atioq as astropy AltAz (IAU 2006/2000A, diurnal "
+                   "aberration, polar motion), refracted with each reading's meteo",
         ),
     }
     if skipped:

@@ -6,8 +6,9 @@ ephemeris and CIP interpolated between 5-minute support points from 64 instants 
 < 1 µas) → ``atciqz`` → ``erfa.atioq``: the chain of astropy's ``AltAz``, with UT1−UTC and
 polar motion passed per call from the caller's :class:`~.eop.EarthOrientation`, never
 through astropy's process-global IERS table, so concurrent reductions cannot disturb each
-other. Refraction is then applied with ERFA's own formula (:mod:`.refraction`), in one place
-(:func:`observed_places`). Earth orientation is carried into the result.
+other. Refraction is then applied here, and only here (:func:`observed_places`), with the
+reduction's model (:mod:`.refraction_model`: ERFA's two-term formula by default, or the ray
+trace). Earth orientation is carried into the result.
 """
 
 from __future__ import annotations
@@ -23,7 +24,8 @@ from astropy.time import Time
 from . import astrom as astrom_mod
 from . import eop as eop_mod
 from .catalog import Catalog, propagate
-from .refraction import Meteo, refract_rad, unrefract_rad
+from .refraction import Meteo, unrefract_rad
+from .refraction_model import RefractionModel
 from .spherical import ARCSEC_PER_RAD
 
 #: Interpolation step of the ERFA astrometry parameters [s] (astropy's documented default).
@@ -90,11 +92,13 @@ def observed_places(
     eo: eop_mod.EarthOrientation | None = None,
     override: eop_mod.EopOverride | None = None,
     eop_dir=None,
+    refraction: RefractionModel | None = None,
 ) -> ObservedPlaces:
     """Observed Az/El of ``stars[i]`` at ``utc[i]`` seen from ``site`` (one call for all N).
 
     UT1−UTC, xp, yp are ``eo``'s (one value or one per instant), passed to ERFA with the call.
-    Without ``meteo`` the elevation is topocentric and unrefracted.
+    Without ``meteo`` the elevation is topocentric and unrefracted; with it, refracted by
+    ``refraction`` (default: ERFA's two-term model).
     """
     utc = Time(utc, scale="utc")
     eo = _resolve_eop(utc, eo, override, eop_dir)
@@ -113,7 +117,7 @@ def observed_places(
     if meteo is None:
         el_obs = el_true
     else:
-        el_obs = refract_rad(el_true, meteo)
+        el_obs = (refraction or RefractionModel()).refract_rad(el_true, meteo)
     return ObservedPlaces(az, el_obs, el_true, el_obs - el_true, eo)
 
 

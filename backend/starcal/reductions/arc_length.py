@@ -45,11 +45,11 @@ import numpy as np
 from astropy.time import Time, TimeDelta
 
 from ..astro.places import Site, apparent_places, gast_rad, observed_places
-from ..astro.refraction import unrefract_rad
 from ..astro.spherical import ARCSEC_PER_RAD, arc_rad
 from ..astro.stars import resolve_targets
 from ..errors import InputError
 from ..exchange import Document
+from . import low_elevation
 from .arc_blunders import REJECT_SIGMA, screen, subset
 from .common import Readings, ReductionContext, eop_override, provenance
 from .faces import build_units, mean_direction, reduced_azimuth_rad
@@ -90,7 +90,7 @@ def options_of(doc: Document) -> tuple[dict, list[str]]:
     """The method options with defaults, validated; unknown option names become warnings."""
     opts = {**OPTION_DEFAULTS, **doc.options}
     warnings = [f"option {k!r} is not an arc_length option and was ignored"
-                for k in doc.options if k not in OPTION_DEFAULTS]
+                for k in doc.options if k not in OPTION_DEFAULTS and k not in low_elevation.OPTIONS]
     if opts["mode"] not in (None, *MODES):
         raise InputError(f"unknown mode {opts['mode']!r}: use 'compensated' or 'classic'", "options.mode")
     if opts["pairing"] not in PAIRINGS:
@@ -403,7 +403,8 @@ def _end_factors(night: _Night, units, pairs: Pairs) -> dict:
     h = 1e-6
     r = night.r
     el_read = r.elevation_obs_rad
-    rate = (unrefract_rad(el_read + h, r.meteo) - unrefract_rad(el_read - h, r.meteo)) / (2 * h)
+    unrefract = r.refraction_model.unrefract_rad
+    rate = (unrefract(el_read + h, r.meteo) - unrefract(el_read - h, r.meteo)) / (2 * h)
     face = np.array([-1.0 if f == "R" else 1.0 for f in night.faces])
     p_face, s_face = ends(face)
     p_rate, s_rate = ends(rate)

@@ -7,6 +7,7 @@ from dataclasses import dataclass
 from ...errors import InputError, Problem
 from ...exchange import Document
 from ...standards import RuleSet, load_rule_set
+from .. import low_elevation
 
 OPTIONS = {
     "grade": "grade of the rule set: 1 or 2 (default 2)",
@@ -23,6 +24,7 @@ OPTIONS = {
                     "other stars (a wrong star), before the sighting rule (default true)",
     "skip_bad_sightings": "leave out sightings with bad fields and list them (CLI --skip-bad; "
                           "reductions.skipping)",
+    **low_elevation.OPTIONS,
 }
 
 

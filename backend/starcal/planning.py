@@ -41,13 +41,13 @@ from .astro.refraction import (
     refract_rad,
     standard_atmosphere,
 )
-from .astro.spherical import ARCSEC_PER_RAD, arc_rad
+from .astro.spherical import ARCSEC_PER_RAD, EARTH_ROTATION_RAD_S, arc_rad
 from .astro.stars import default_catalog
 from .errors import InputError, Problem
 
 POLARIS_HIP = 11767
-#: sidereal rate ω [rad/s] (docs/design.md §1a)
-OMEGA_RAD_S = 1.00273781191135448 * 2.0 * np.pi / 86400.0
+#: ω: the Earth's rotation relative to the stars, rad per UT1 second (docs/design.md §1a)
+OMEGA_RAD_S = EARTH_ROTATION_RAD_S
 #: the paper's fixed untimed rule, for reference: 5 min 24 s for 1", 3 min 49 s for 0.5"
 PAPER_TOLERANCE_1AS_S = 324.0
 PAPER_TOLERANCE_05AS_S = 229.0

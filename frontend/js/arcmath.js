@@ -5,7 +5,7 @@
 // own instant, and the measured arc K between the two readings with refraction removed.
 // The tablet does the same with what the arc-length plan carries:
 //
-// - theory: the plan's `ephemeris` (server: astropy AltAz with zero pressure, i.e. diurnal
+// - theory: the plan's `ephemeris` (server: ERFA observed places with zero pressure, i.e. diurnal
 //   aberration and polar motion included, every `step_s`), interpolated at each sighting's
 //   instant by 4-point Lagrange on the unit vectors;
 // - refraction: ERFA's model exactly as backend/starcal/astro/refraction.py applies it:

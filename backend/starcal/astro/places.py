@@ -24,7 +24,7 @@ from astropy.time import Time
 from . import astrom as astrom_mod
 from . import eop as eop_mod
 from .catalog import Catalog, propagate
-from .refraction import Meteo, unrefract_rad
+from .refraction import Meteo
 from .refraction_model import RefractionModel
 from .spherical import ARCSEC_PER_RAD
 
@@ -150,11 +150,3 @@ def gast_rad(utc: Time, eo: eop_mod.EarthOrientation) -> np.ndarray:
     utc = Time(utc, scale="utc")
     t = astrom_mod.instants(utc, _per_instant(eo.dut1_s, np.shape(utc.jd1)))
     return np.asarray(erfa.anp(erfa.gst06a(*t.ut1, *t.tt)))
-
-
-def unrefract_readings(
-    elevation_obs_rad: np.ndarray, meteo: Meteo
-) -> tuple[np.ndarray, np.ndarray]:
-    """Observed reading → unrefracted elevation and the refraction removed [rad]."""
-    el_true = unrefract_rad(elevation_obs_rad, meteo)
-    return el_true, np.asarray(elevation_obs_rad) - el_true

@@ -3,7 +3,10 @@
 ΔZ = A tan Z + B tan³ Z, with Z the observed (refracted) zenith distance and A, B from
 ``erfa.refco`` (pressure, temperature, relative humidity, wavelength). The inverse used
 here (observed → unrefracted) is ERFA ``atoiq``'s; the forward is ``atioq``'s
-Newton-corrected form, so the two round-trip to well under 1 µas.
+Newton-corrected form. They are not exact inverses: in a standard atmosphere, observed →
+true → observed returns 39 mas off at 5° and 19 mas at 10°, and true → observed → true
+68 mas at 5° (docs/refraction.md); the ray trace (:mod:`.refraction_raytrace`) round-trips
+to 0.0002 mas.
 """
 
 from __future__ import annotations

@@ -6,6 +6,12 @@ import numpy as np
 
 ARCSEC_PER_RAD = 206264.80624709636
 TWO_PI = 2.0 * np.pi
+#: the Earth's rotation relative to the stars, rad per UT1 second: the Earth rotation angle
+#: advances 1.00273781191135448 turns per UT1 day (IERS Conventions 2010 eq. 5.15, ERFA
+#: ``era00``; relative to the celestial intermediate origin). A UT1 second differs from a UTC
+#: second by the length-of-day excess (~1 ms/day, ~1e-8): 3 µs over a 5-minute pair, so ω·Δt
+#: may take Δt from UTC.
+EARTH_ROTATION_RAD_S = 1.00273781191135448 * TWO_PI / 86400.0
 
 
 def arc_rad(lon1, lat1, lon2, lat2):

@@ -3,8 +3,8 @@
 Two directions at declinations δ0, δ1 and hour-angle difference H = α1 − α0 (apparent
 places of date) are separated by d(H), cos d = a + b cos H with a = sin δ0 sin δ1,
 b = cos δ0 cos δ1. A pair read Δt apart and reduced without time (the paper's classic
-mode) compares the true arc d(H) with the measured one d(H − ωΔt), ω the Earth's rate in
-sidereal terms (ω = 1.00273781191135448 · 2π / 86400 rad/s). The tolerance is the
+mode) compares the true arc d(H) with the measured one d(H − ωΔt), ω the Earth's rotation
+relative to the stars (ω = 1.00273781191135448 · 2π / 86400 rad per UT1 second). The tolerance is the
 smallest |Δt| (in the pair's own direction) at which |d(H − ωΔt) − d(H)| reaches ε: solved
 exactly, not linearised, from cos(H − x) = (cos(d ± ε) − a) / b, so it holds where the
 first derivative d′ = b sin H / sin d vanishes (ΔRA ≈ 0° or 180°: the second-order regime
@@ -20,10 +20,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..astro.spherical import ARCSEC_PER_RAD, TWO_PI
+from ..astro.spherical import ARCSEC_PER_RAD, EARTH_ROTATION_RAD_S, TWO_PI
 
-#: Earth's rotation rate relative to the equinox of date (sidereal), rad per SI second.
-OMEGA_RAD_S = 1.00273781191135448 * TWO_PI / 86400.0
+#: ω of the arc formulas: the Earth's rotation relative to the stars, rad per UT1 second.
+OMEGA_RAD_S = EARTH_ROTATION_RAD_S
 #: The paper's fixed rule, seconds of time (for reference only).
 PAPER_RULE_S = {"tolerance_1as_s": 5 * 60 + 24.0, "tolerance_05as_s": 3 * 60 + 49.0}
 

@@ -15,11 +15,9 @@ import math
 import numpy as np
 
 from ...astro.places import Site
+from ...astro.spherical import EARTH_ROTATION_RAD_S
 
 SECONDS_OF_TIME_PER_RAD = 43200.0 / math.pi
-#: rate of the Earth rotation angle (IERS Conventions 2010 eq. 5.15, ERFA era00/pvtob):
-#: rotation relative to the celestial intermediate origin, rad per second of UT1
-EARTH_ROTATION_RAD_S = 1.00273781191135448 * 2.0 * math.pi / 86400.0
 SPEED_OF_LIGHT_M_S = 299_792_458.0
 _WGS84_A_M = 6_378_137.0
 _WGS84_E2 = 6.69437999014e-3

@@ -7,8 +7,8 @@ No I/O and no database: the history router feeds plain numbers in and serialises
 - Personal-equation change band (GJB 149A / GB/T 17943 via the seed's §3): two adjacent
   calibrations of one observer with one instrument may differ by at most 0.06 s (grade 1) or
   0.08 s (grade 2), and may be at most 12 months apart. The limits come from the rule set
-  (:mod:`starcal.standards`), never from this module. A month is 365.2425/12 days, as the
-  rule set's ``calibration_interval_max`` defines it, so a calibration lapses 365.2425 days on.
+  (:mod:`starcal.standards`), never from this module. Months are calendar months by UTC date
+  (:mod:`starcal.standards.months`): a calibration of 2025-06-01 lapses on 2026-06-01.
 """
 
 from __future__ import annotations
@@ -18,10 +18,10 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from datetime import datetime, timedelta
 
+from .standards.months import add_months, months_between
+
 #: Days before expiry at which a calibration is flagged "expiring".
 DEFAULT_WARN_DAYS = 30
-#: Mean Gregorian month (the rule sets' unit for calibration intervals).
-DAYS_PER_MONTH = 365.2425 / 12
 
 
 @dataclass(frozen=True)
@@ -64,11 +64,6 @@ def classify(value: float | None, limits: ControlLimits) -> str:
     if dev > 2 * limits.sigma:
         return "warning"
     return "in"
-
-
-def add_months(when: datetime, months: float) -> datetime:
-    """``when`` plus ``months`` mean months of 365.2425/12 days."""
-    return when + timedelta(days=months * DAYS_PER_MONTH)
 
 
 @dataclass(frozen=True)
@@ -126,11 +121,6 @@ class Change:
         d = dict(self.__dict__)
         d["passed"] = self.passed
         return d
-
-
-def months_between(a: datetime, b: datetime) -> float:
-    """Mean months (365.2425/12 days) from a to b."""
-    return (b - a) / timedelta(days=DAYS_PER_MONTH)
 
 
 def change(before_s: float, after_s: float, before_at: datetime, after_at: datetime,

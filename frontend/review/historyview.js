@@ -202,6 +202,17 @@ export function pointingTables(pointing) {
         verdictBadge("spec", p.spec), verdictBadge("control", p.control)] })), { class: "pointing-table" }))));
 }
 
+/** The UTC date `months` calendar months after the instant `iso` (the day clamped to the month's
+ * end), as the server counts the rule set's interval (starcal.standards.months). */
+export function addCalendarMonths(iso, months) {
+  const d = new Date(iso);
+  const total = d.getUTCMonth() + months;
+  const year = d.getUTCFullYear() + Math.floor(total / 12);
+  const month = ((total % 12) + 12) % 12;
+  const lastDay = new Date(Date.UTC(year, month + 1, 0)).getUTCDate();
+  return new Date(Date.UTC(year, month, Math.min(d.getUTCDate(), lastDay))).toISOString().slice(0, 10);
+}
+
 export function peTables(pe) {
   return el("section", { id: "pe-tables" }, pe.series.map((s) => {
     const change = new Map(s.changes.map((c) => [c.after_session_id, c]));
@@ -210,8 +221,7 @@ export function peTables(pe) {
         t("review.limit"), t("review.result"), t("review.verdict_spec"), t("review.verdict_control")],
       s.points.map((p) => {
         const c = change.get(p.session_id);
-        // valid for the rule set's interval (months of 365.2425/12 days), as the server computes it
-        const until = new Date(Date.parse(p.at) + s.rules.validity_months * 30.436875 * 86400000).toISOString().slice(0, 10);
+        const until = addCalendarMonths(p.at, s.rules.validity_months);
         return { attrs: { class: c && !c.passed ? "rejected" : "" }, cells: [p.at.slice(0, 10), until, `#${p.session_id}`,
           fmt(p.personal_equation_s, 3), fmt(p.sigma_s, 3), c ? fmt(c.change_s, 3) : "", c ? `±${c.limit_s}` : "",
           c ? passFail(c.passed) : "", verdictBadge("spec", p.spec), verdictBadge("control", p.control)] };

@@ -13,7 +13,7 @@ import statistics
 import sys
 import threading
 import uuid
-from datetime import UTC, date, datetime, timedelta
+from datetime import UTC, date, datetime
 from pathlib import Path
 
 import numpy as np
@@ -40,7 +40,15 @@ BAND_S = {1: 0.06, 2: 0.08}
 SIGMA_LON_S = {1: 0.02, 2: 0.04}
 #: with at least 12 (grade 1) / 6 (grade 2) groups at the point
 GROUPS_MIN = {1: 12, 2: 6}
-YEAR_DAYS = 365.2425
+
+
+def a_year_on(at: datetime) -> datetime:
+    """The same calendar date a year later (29 February → 28 February): 12 calendar months."""
+    try:
+        return at.replace(year=at.year + 1)
+    except ValueError:
+        return at.replace(year=at.year + 1, day=28)
+
 KEY = "history-test-key-of-at-least-32-bytes!"
 
 
@@ -225,11 +233,12 @@ def test_personal_equation_series_changes_and_validity(world):
         assert series["grade"] == grade and series["rules"]["change_limit_s"] == BAND_S[grade]
         assert series["rules"]["validity_months"] == 12
         np.testing.assert_allclose([c["change_s"] for c in series["changes"]], np.diff(pe), atol=1e-12)
-        days = np.diff([s["at"].timestamp() for s in want]) / 86400
-        want_pass = (np.abs(np.diff(pe)) <= BAND_S[grade]) & (days <= YEAR_DAYS)
+        in_time = [b["at"].date() <= a_year_on(a["at"]).date()
+                   for a, b in zip(want[:-1], want[1:], strict=True)]
+        want_pass = (np.abs(np.diff(pe)) <= BAND_S[grade]) & np.array(in_time, dtype=bool)
         assert [c["passed"] for c in series["changes"]] == want_pass.tolist()
         n_failed_total += int((~want_pass).sum())
-        expires = want[-1]["at"] + timedelta(days=YEAR_DAYS)
+        expires = a_year_on(want[-1]["at"])
         v = series["validity"]
         assert datetime.fromisoformat(v["expires_at"]) == expires
         left = (expires - NOW).total_seconds() / 86400
@@ -314,7 +323,7 @@ def test_expiry_list_is_sorted_and_counts_states(world):
     want_expired = 0
     for obs, ins in {(i["observer_id"], i["instrument_id"]) for i in got["items"]}:
         last = _pe_truth(truth, obs, ins)[-1]["at"]
-        want_expired += (last + timedelta(days=YEAR_DAYS)) < now
+        want_expired += a_year_on(last) < now
     assert got["n_expired"] == want_expired
     assert got["n_expiring"] == sum(0 <= i["days_left"] <= 60 for i in got["items"])
 

@@ -15,8 +15,9 @@ from starcal.errors import InputError
 from starcal.exchange import parse_document
 from starcal.reductions.common import ReductionContext
 from starcal.reductions.equal_altitude import reduce
-from starcal.reductions.personal_equation import calendar_months, combine, correct_longitude_deg
+from starcal.reductions.personal_equation import combine, correct_longitude_deg
 from starcal.standards import load_rule_set
+from starcal.standards.months import months_between as calendar_months
 
 SIDEREAL = 1.00273781191135448
 GRADE2 = load_rule_set(None, 2)

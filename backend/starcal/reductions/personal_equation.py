@@ -11,29 +11,12 @@ dλ = (dλ₁ + dλ₂)/2 (eq. 3) and field longitudes become λ_obs + dλ (eq. 
 
 from __future__ import annotations
 
-import calendar
 import math
-from datetime import UTC, date, datetime
+from datetime import UTC, datetime
 
 from ..errors import InputError
 from ..standards import RuleSet
-
-
-def _add_months(d: date, months: int) -> date:
-    """``d`` moved by whole calendar months, the day clamped to the month's end (Jan 31 + 1 = Feb 28/29)."""
-    y, m = divmod(d.month - 1 + months, 12)
-    year, month = d.year + y, m + 1
-    return date(year, month, min(d.day, calendar.monthrange(year, month)[1]))
-
-
-def calendar_months(start: date, end: date) -> float:
-    """Calendar months from ``start`` to ``end`` (≥ start): whole months, then the fraction of
-    the next month by its days (2024-01-10 → 2025-01-10 = 12, → 2025-01-11 = 12 + 1/31)."""
-    whole = (end.year - start.year) * 12 + (end.month - start.month)
-    while whole > 0 and _add_months(start, whole) > end:
-        whole -= 1
-    lo, hi = _add_months(start, whole), _add_months(start, whole + 1)
-    return whole + (end - lo).days / (hi - lo).days
+from ..standards.months import months_between
 
 
 def _epoch(report: dict, field: str) -> datetime:
@@ -95,7 +78,7 @@ def combine(
     if a["sigma_personal_equation_s"] is not None and b["sigma_personal_equation_s"] is not None:
         sigma = math.hypot(a["sigma_personal_equation_s"], b["sigma_personal_equation_s"]) / 2.0
     interval_days = (b["_epoch"] - a["_epoch"]).total_seconds() / 86400.0
-    months = calendar_months(a["_epoch"].astimezone(UTC).date(), b["_epoch"].astimezone(UTC).date())
+    months = months_between(a["_epoch"].astimezone(UTC), b["_epoch"].astimezone(UTC))
     values = {
         "abs_change_s": abs(change),
         "interval_months": months,

@@ -3,14 +3,12 @@ lost, and batches retried — even by another client at the same moment — are 
 
 from __future__ import annotations
 
-import socket
 import threading
-import time
 from concurrent.futures import ThreadPoolExecutor
 
 import httpx
 import pytest
-import uvicorn
+from live_server import serving
 from sqlalchemy import func, select
 from starcal.db import models as m
 
@@ -21,20 +19,8 @@ PER_BATCH = 10
 
 @pytest.fixture(scope="module")
 def server(api):
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    srv = uvicorn.Server(uvicorn.Config(api.app, host="127.0.0.1", port=port, log_level="warning",
-                                        limit_concurrency=200))
-    thread = threading.Thread(target=srv.run, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 20
-    while not srv.started:
-        assert time.monotonic() < deadline, "uvicorn did not start"
-        time.sleep(0.05)
-    yield f"http://127.0.0.1:{port}"
-    srv.should_exit = True
-    thread.join(10)
+    with serving(api.app, limit_concurrency=200) as url:
+        yield url
 
 
 def batch(client: int, b: int) -> list[dict]:

@@ -10,16 +10,14 @@ reductions interleave inside every ERFA step. The serial answers are the same as
 from __future__ import annotations
 
 import json
-import socket
 import sys
 import threading
-import time
 from concurrent.futures import ThreadPoolExecutor
 
 import httpx
 import pytest
-import uvicorn
 from generators.mixed_documents import mixed_documents
+from live_server import serving
 from starcal.api.routes._common import jsonable
 from starcal.reductions import reduce_document
 
@@ -29,19 +27,8 @@ ROUNDS = 3
 
 @pytest.fixture(scope="module")
 def server(api):
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    srv = uvicorn.Server(uvicorn.Config(api.app, host="127.0.0.1", port=port, log_level="warning"))
-    thread = threading.Thread(target=srv.run, daemon=True)
-    thread.start()
-    deadline = time.monotonic() + 20
-    while not srv.started:
-        assert time.monotonic() < deadline, "uvicorn did not start"
-        time.sleep(0.05)
-    yield f"http://127.0.0.1:{port}"
-    srv.should_exit = True
-    thread.join(10)
+    with serving(api.app) as url:
+        yield url
 
 
 @pytest.fixture

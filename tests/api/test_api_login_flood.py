@@ -4,30 +4,14 @@ loop, SQLite and PostgreSQL)."""
 
 from __future__ import annotations
 
-import socket
 import threading
-import time
 from concurrent.futures import ThreadPoolExecutor
 
 import httpx
-import uvicorn
+from live_server import serving, wait_for
 from starcal.api import login
 
 FLOOD = 48  # more than the shared thread pool's 40 threads
-
-
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
-def _wait_for(condition, what: str, limit_s: float = 60.0) -> None:
-    """Poll until ``condition()`` (a hang guard, not a timing assertion)."""
-    deadline = time.monotonic() + limit_s
-    while not condition():
-        assert time.monotonic() < deadline, f"gave up waiting for {what}"
-        time.sleep(0.02)
 
 
 def test_health_answers_while_sign_ins_are_stuck(api, monkeypatch):
@@ -47,29 +31,24 @@ def test_health_answers_while_sign_ins_are_stuck(api, monkeypatch):
     monkeypatch.setattr(login, "check_password", stuck_check)
     kept = api.app.state.sign_in
     api.app.state.sign_in = login.SignIn(api.settings)
-    port = _free_port()
-    server = uvicorn.Server(uvicorn.Config(api.app, host="127.0.0.1", port=port, log_level="warning",
-                                           lifespan="off"))
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    base = f"http://127.0.0.1:{port}"
     try:
-        _wait_for(lambda: server.started, "the server to start")
-        with ThreadPoolExecutor(FLOOD) as pool:
-            logins = [pool.submit(httpx.post, f"{base}/api/v1/auth/token", timeout=180,
-                                  data={"username": f"flood-{i}", "password": "wrong-password"})
-                      for i in range(FLOOD)]
-            _wait_for(lambda: api.app.state.sign_in._pending == FLOOD, "every sign-in to be waiting")
-            health = httpx.get(f"{base}/api/v1/health", timeout=60)
-            me = httpx.get(f"{base}/api/v1/auth/me", headers=api.h("observer"), timeout=60)
-            assert health.status_code == 200 and me.status_code == 200
-            assert running["max"] == api.settings.login_concurrency  # the rest wait, holding no thread
-            release.set()
-            assert [f.result().status_code for f in logins] == [401] * FLOOD
+        with serving(api.app, lifespan="off") as base:
+            try:
+                with ThreadPoolExecutor(FLOOD) as pool:
+                    logins = [pool.submit(httpx.post, f"{base}/api/v1/auth/token", timeout=180,
+                                          data={"username": f"flood-{i}", "password": "wrong-password"})
+                              for i in range(FLOOD)]
+                    wait_for(lambda: api.app.state.sign_in._pending == FLOOD, "every sign-in to be waiting")
+                    health = httpx.get(f"{base}/api/v1/health", timeout=60)
+                    me = httpx.get(f"{base}/api/v1/auth/me", headers=api.h("observer"), timeout=60)
+                    assert health.status_code == 200 and me.status_code == 200
+                    # the rest wait, holding no thread
+                    assert running["max"] == api.settings.login_concurrency
+                    release.set()
+                    assert [f.result().status_code for f in logins] == [401] * FLOOD
+            finally:
+                release.set()  # before the server stops: no sign-in stays stuck
     finally:
-        release.set()
-        server.should_exit = True
-        thread.join(30)
         api.app.state.sign_in = kept
 
 

@@ -3,15 +3,12 @@ from the database and from the server; read back by the importer (SQLite and Pos
 
 from __future__ import annotations
 
-import socket
-import threading
-import time
 import uuid
 
 import numpy as np
 import pytest
-import uvicorn
 from generators.pointing_truth import EOP, SITE, make_session
+from live_server import serving
 from starcal.cli import main
 from starcal.config import get_settings
 from starcal.reductions.tpoint_file import read_tpoint
@@ -83,23 +80,10 @@ def test_cli_export_from_the_server(api, stored, monkeypatch, capsys):
     key = api.client.post("/api/v1/api-keys", headers=api.h("admin"), json={
         "name": f"export {uuid.uuid4().hex[:6]}", "user_id": api.users["observer"],
         "scope": "read"}).json()["key"]
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        port = s.getsockname()[1]
-    server = uvicorn.Server(uvicorn.Config(api.app, host="127.0.0.1", port=port, log_level="warning"))
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    try:
-        while not server.started:
-            assert thread.is_alive()
-            time.sleep(0.02)
+    with serving(api.app) as base:
         monkeypatch.setenv("STARCAL_API_KEY", key)
         capsys.readouterr()
-        assert main(["pointing", "export", str(sid), "--tpoint", "--server", f"http://127.0.0.1:{port}"]) == 0
+        assert main(["pointing", "export", str(sid), "--tpoint", "--server", base]) == 0
         check_file(capsys.readouterr().out, az, el, sid)
-        assert main(["pointing", "export", "999999", "--tpoint", "--server",
-                     f"http://127.0.0.1:{port}"]) == 2
+        assert main(["pointing", "export", "999999", "--tpoint", "--server", base]) == 2
         assert "(HTTP 404)" in capsys.readouterr().err
-    finally:
-        server.should_exit = True
-        thread.join(30)

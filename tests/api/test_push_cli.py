@@ -5,38 +5,21 @@ from __future__ import annotations
 
 import hashlib
 import json
-import socket
-import threading
-import time
 import uuid
 
 import pytest
-import uvicorn
+from live_server import free_port, serving
 from sqlalchemy import func, select
 from starcal.cli import main
 from starcal.client import Spool, client_id
 from starcal.db import models as m
 
 
-def _free_port() -> int:
-    with socket.socket() as s:
-        s.bind(("127.0.0.1", 0))
-        return s.getsockname()[1]
-
-
 @pytest.fixture(scope="module")
 def live(api):
-    """The test app served over real HTTP by uvicorn in a thread; its base URL."""
-    port = _free_port()
-    server = uvicorn.Server(uvicorn.Config(api.app, host="127.0.0.1", port=port, log_level="warning"))
-    thread = threading.Thread(target=server.run, daemon=True)
-    thread.start()
-    while not server.started:
-        assert thread.is_alive(), "uvicorn did not start"
-        time.sleep(0.02)
-    yield f"http://127.0.0.1:{port}"
-    server.should_exit = True
-    thread.join(30)
+    """The test app served over real HTTP; its base URL."""
+    with serving(api.app) as url:
+        yield url
 
 
 @pytest.fixture
@@ -95,7 +78,7 @@ def test_unreachable_server_keeps_the_file_in_the_spool(api, live, key, tmp_path
                           headers={"X-API-Key": key}).json()["id"]
     path, spool = tmp_path / "night.json", tmp_path / "station.spool"
     path.write_text(json.dumps(DOC))
-    dead = f"http://127.0.0.1:{_free_port()}"
+    dead = f"http://127.0.0.1:{free_port()}"
     code, out, err = _push(capsys, path, "--server", dead, "--session", sid, "--spool", spool,
                            "--attempts", "2", "--json")
     assert code == 1 and "server unreachable" in err and f"kept in {spool}" in err

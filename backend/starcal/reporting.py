@@ -2,8 +2,8 @@
 
 No I/O and no database: the history router feeds plain numbers in and serialises what comes out.
 
-- Control chart of individual values (Shewhart): centre = mean of the series, σ = sample standard
-  deviation (n − 1), warning limits mean ± 2σ, action limits mean ± 3σ.
+- Mean ± 2σ / ± 3σ of a series (σ the sample standard deviation, n − 1): shown beside the
+  history as a description; the verdicts use the robust limits of :mod:`starcal.standards.control`.
 - Personal-equation change band (GJB 149A / GB/T 17943 via the seed's §3): two adjacent
   calibrations of one observer with one instrument may differ by at most 0.06 s (grade 1) or
   0.08 s (grade 2), and may be at most 12 months apart. The limits come from the rule set
@@ -52,18 +52,6 @@ def control_limits(values: Iterable[float]) -> ControlLimits:
     sigma = math.sqrt(math.fsum((x - mean) ** 2 for x in xs) / (n - 1))
     return ControlLimits(n, mean, sigma, mean - 2 * sigma, mean + 2 * sigma,
                          mean - 3 * sigma, mean + 3 * sigma)
-
-
-def classify(value: float | None, limits: ControlLimits) -> str:
-    """'in' within ±2σ, 'warning' between 2σ and 3σ, 'out' beyond 3σ, 'unknown' without σ."""
-    if value is None or limits.sigma is None or limits.mean is None:
-        return "unknown"
-    dev = abs(value - limits.mean)
-    if dev > 3 * limits.sigma:
-        return "out"
-    if dev > 2 * limits.sigma:
-        return "warning"
-    return "in"
 
 
 @dataclass(frozen=True)

@@ -20,13 +20,8 @@ def test_control_limits_match_numpy():
     assert lim.upper_2sigma == pytest.approx(xs.mean() + 2 * xs.std(ddof=1), rel=1e-12)
 
 
-def test_classify_boundaries():
-    lim = reporting.control_limits([-1.0, 1.0])  # mean 0, σ = sqrt(2)
-    s = 2 ** 0.5
-    assert reporting.classify(1.99 * s, lim) == "in"
-    assert reporting.classify(-2.01 * s, lim) == "warning"
-    assert reporting.classify(3.01 * s, lim) == "out"
-    assert reporting.classify(1.0, reporting.control_limits([1.0])) == "unknown"
+def test_too_few_values_give_no_limits():
+    assert reporting.control_limits([1.0]).sigma is None
     assert reporting.control_limits([]).mean is None
 
 

@@ -9,7 +9,7 @@ from concurrent.futures import ThreadPoolExecutor
 import httpx
 import pytest
 from live_server import serving
-from sqlalchemy import func, select
+from sqlalchemy import select
 from starcal.db import models as m
 
 CLIENTS = 20
@@ -61,12 +61,17 @@ def test_twenty_clients_at_once_nothing_lost_retries_once(api, server):
     with api.database.session() as s:
         rows = s.execute(select(m.Sighting.client_id, m.Sighting.id, m.Sighting.azimuth_deg)
                          .where(m.Sighting.session_id == sess["id"])).all()
-        n_audit = s.scalar(select(func.count()).select_from(m.AuditEntry).where(
+        entries = s.scalars(select(m.AuditEntry).where(
             m.AuditEntry.entity == "sightings",
-            m.AuditEntry.entity_id.in_([r.id for r in rows])))
+            m.AuditEntry.entity_id.in_([r.id for r in rows]))).all()
     assert len(rows) == expected
     assert {r.client_id: {r.id} for r in rows} == ids_by_client_id
-    assert n_audit == expected  # one audit entry per stored sighting, none for the retries
+    # one audit entry per batch that stored something, naming its ids: every stored
+    # sighting in exactly one entry, none for the retries
+    audited = [i for e in entries for i in e.after["ids"]]
+    assert sorted(audited) == sorted(r.id for r in rows)
+    assert all(e.after["count"] == len(e.after["ids"]) and e.entity_id == e.after["ids"][0]
+               for e in entries)
     want = {s["client_id"]: s["azimuth_deg"] for k in range(CLIENTS) for b in range(BATCHES)
             for s in batch(k, b)}
     assert {r.client_id: r.azimuth_deg for r in rows} == want

@@ -55,7 +55,10 @@ def test_review_flow_bundle_and_audit(api, session):
     actions = [(a["entity"], a["action"]) for a in b["audit"]]
     assert ("sessions", "create") in actions and ("sightings", "exclude") in actions
     assert ("reductions", "create") in actions and ("sessions", "status:submitted") in actions
-    assert sum(1 for e, a in actions if e == "sightings" and a == "create") == len(stored)
+    created = [a for a in b["audit"] if (a["entity"], a["action"]) == ("sightings", "create")]
+    # one entry per stored batch, naming every sighting it stored (each once)
+    assert sorted(i for a in created for i in a["after"]["ids"]) == sorted(s["id"] for s in stored)
+    assert all(a["after"]["count"] == len(a["after"]["ids"]) for a in created)
     assert api.client.get(f"/api/v1/review/sessions/{sid}", headers=sup).json()["can_review"] is True
 
     d = f"/api/v1/review/sessions/{sid}/decision"

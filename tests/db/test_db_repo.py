@@ -87,9 +87,12 @@ def test_add_sightings_dedupes_batch_and_stored(database, people):
         again = repo.add_sightings(s, obs, sess, items[:2])
         assert [st for _, st in again] == [False, False]
         assert [r.id for r, _ in again] == [out[0][0]["id"], out[1][0]["id"]]
-        n_audit = s.scalar(select(func.count()).select_from(m.AuditEntry).where(
-            m.AuditEntry.entity == "sightings", m.AuditEntry.entity_id.in_([r["id"] for r, _ in out[:3]])))
-        assert n_audit == 3
+        entries = s.scalars(select(m.AuditEntry).where(
+            m.AuditEntry.entity == "sightings", m.AuditEntry.entity_id.in_([r["id"] for r, _ in out]))).all()
+        assert len(entries) == 1  # one entry for the batch, none for the retry
+        assert entries[0].entity_id == out[0][0]["id"] and entries[0].action == "create"
+        assert entries[0].after == {"session_id": sess.id, "count": 3,
+                                    "ids": [r["id"] for r, _ in out[:3]]}
         assert [r.azimuth_deg for r in repo.list_sightings(s, sess.id)] == [0.0, 1.0, 2.0]
 
 

@@ -228,6 +228,10 @@ def add_sightings(db: Session, actor: Any, session: m.ObservationSession,
     concurrent request storing the same ``client_id`` is waited for, not failed. SQLite
     (one writer at a time) looks the client_ids up first. The caller retries the
     transaction on an IntegrityError all the same.
+
+    Audit: one entry for the batch (entity ``sightings``, ``entity_id`` the first new id,
+    ``after`` ``{"session_id", "count", "ids"}`` of every row stored now), none when nothing
+    was new: the readings themselves are in each row's ``raw``.
     """
     now = utcnow()
     user_id = getattr(actor, "user_id", None)
@@ -266,16 +270,13 @@ def add_sightings(db: Session, actor: Any, session: m.ObservationSession,
             for row, new_id in zip(new, conn.execute(stmt, values).scalars().all(), strict=True):
                 row["id"] = new_id
         inserted = {r["id"] for r in new}
-    audit_rows = [
-        {"at": now, "user_id": user_id, "username": getattr(actor, "username", "") or "system",
-         "api_key_id": getattr(actor, "api_key_id", None), "action": "create",
-         "entity": "sightings", "entity_id": row["id"], "before": None, "after": row["raw"]}
-        for row in rows if row["id"] in inserted
-    ]
-    if audit_rows and conn.dialect.name == "postgresql":
-        _insert_json(conn, m.AuditEntry.__table__, audit_rows)
-    elif audit_rows:
-        conn.execute(insert(m.AuditEntry.__table__), audit_rows)
+    new_ids = [row["id"] for row in rows if row["id"] in inserted]
+    if new_ids:  # one audit entry per batch: who, when, and every id it stored
+        entry = {"at": now, "user_id": user_id, "username": getattr(actor, "username", "") or "system",
+                 "api_key_id": getattr(actor, "api_key_id", None), "action": "create",
+                 "entity": "sightings", "entity_id": new_ids[0], "before": None,
+                 "after": {"session_id": session.id, "count": len(new_ids), "ids": new_ids}}
+        conn.execute(insert(m.AuditEntry.__table__), [entry])
     out = []
     for i, is_first in slots:
         row = rows[i]
@@ -312,11 +313,20 @@ def _insert_json(conn: Any, table: Any, rows: list[dict], assign_ids: bool = Fal
     names = [c.name for c in table.columns if c.name in rows[0]]
     times = [name for name in names if isinstance(table.c[name].type, UTCDateTime)]
 
+    texts: dict[datetime, str] = {}  # created_at and excluded_at are one instant per batch
+
+    def utc_text(v: datetime) -> str:
+        t = texts.get(v)
+        if t is None:
+            t = texts[v] = v.astimezone(UTC).replace(tzinfo=None).isoformat()
+        return t
+
     def record(row: dict) -> dict:
         out = {name: row[name] for name in names}
         for name in times:
             v = out[name]
-            out[name] = None if v is None else v.astimezone(UTC).replace(tzinfo=None).isoformat()
+            if v is not None:
+                out[name] = utc_text(v)
         return out
 
     payload = json.dumps([record(r) for r in rows], allow_nan=False)

@@ -59,6 +59,45 @@ def test_sightings_are_stored_exactly_as_sent(api, night):
         assert got["excluded"] is False
 
 
+def test_answer_is_each_record_as_listed(api, night):
+    """The POST answer (new rows, rows already stored, repeats within the batch, a single
+    object) is field for field what GET .../sightings lists through SightingOut, in its
+    key order, and the batch leaves one audit entry naming every id it stored."""
+    sess = new_session(api)
+    url = f"{BASE}/{sess['id']}/sightings"
+    h = api.h("observer")
+    sent = with_ids(night.doc["sightings"][:6], "ans")
+    sent[1] = {**sent[1], "azimuth_deg": 73, "utc": "2024-05-02T05:00:00.123456+08:00"}
+    sent[2] = {**sent[2], "excluded": True, "exclusion_reason": "cloud", "group": "g1"}
+    sent[3] = {k: v for k, v in sent[3].items() if k != "client_id"}
+    first = api.client.post(url, json=sent[:4], headers=h)
+    assert first.status_code == 201, first.text
+    mixed = api.client.post(url, json=[sent[0], sent[4], sent[4], sent[5], sent[2]], headers=h)
+    assert mixed.status_code == 201, mixed.text
+    single = api.client.post(url, json=sent[5], headers=h)
+    assert single.status_code == 200
+    listed = {o["id"]: o for o in api.client.get(url, headers=h).json()}
+    assert len(listed) == 6
+    for answer, stored_now in ((first.json(), [True] * 4),
+                               (mixed.json(), [False, True, False, True, False]),
+                               ([single.json()], [False])):
+        assert [o["stored_now"] for o in answer] == stored_now
+        for o in answer:
+            want = {**listed[o["id"]], "stored_now": o["stored_now"]}
+            assert o == want and list(o) == list(want)
+    assert listed[first.json()[1]["id"]]["utc"] == "2024-05-01T21:00:00.123456Z"
+    assert listed[first.json()[1]["id"]]["azimuth_deg"] == 73.0
+    assert [o["id"] for o in mixed.json()][:3] == [first.json()[0]["id"], mixed.json()[1]["id"],
+                                                   mixed.json()[1]["id"]]
+    log = api.client.get("/api/v1/audit", params={"entity": "sightings"},
+                         headers=api.h("supervisor")).json()
+    batches = [e for e in log if e["action"] == "create" and e["after"]["session_id"] == sess["id"]]
+    assert [e["after"]["ids"] for e in batches] == [
+        [o["id"] for o in mixed.json() if o["stored_now"]], [o["id"] for o in first.json()]]
+    assert all(e["username"] == "observer" and e["entity_id"] == e["after"]["ids"][0]
+               and e["after"]["count"] == len(e["after"]["ids"]) for e in batches)
+
+
 def test_single_sighting_and_retries_store_once(api, night):
     sess = new_session(api)
     url = f"{BASE}/{sess['id']}/sightings"

@@ -14,7 +14,6 @@ observer, site, campaign, method, status and date range) and :func:`list_reducti
 from __future__ import annotations
 
 import contextlib
-import json
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -22,6 +21,7 @@ from datetime import UTC, date, datetime, time, timedelta
 from typing import Any
 
 import numpy as np
+import orjson
 from sqlalchemy import Select, and_, func, insert, or_, select, text
 from sqlalchemy.orm import Session
 
@@ -298,43 +298,43 @@ def _stored_by_client_id(db: Session, session_id: int, client_ids: list[str]) ->
 def _insert_json(conn: Any, table: Any, rows: list[dict], assign_ids: bool = False,
                  suffix: str = "") -> set[int]:
     """PostgreSQL bulk insert: one ``INSERT ... SELECT FROM json_populate_recordset`` whose
-    only parameter is the rows as one JSON text (encoded by the C json encoder, parsed by the
+    only parameter is the rows as one JSON text (encoded by orjson in one pass, parsed by the
     server: no per-value adaptation in Python, and a short statement psycopg need not
-    re-parse). ``assign_ids``: take ids from the sequence first and set ``row["id"]``;
-    ``suffix`` (e.g. ``ON CONFLICT ... RETURNING id``) ends the statement. Returns the ids
-    the statement returned."""
+    re-parse). Instants are written as UTC ISO 8601 (an instant in another zone is converted
+    first: the server drops the offset on a ``timestamp`` column). ``assign_ids``: take ids
+    from the sequence first and set ``row["id"]``; ``suffix`` (e.g. ``ON CONFLICT ...
+    RETURNING id``) ends the statement. Returns the ids the statement returned."""
     if not rows:
         return set()
     if assign_ids:
-        ids = conn.execute(text(f"SELECT nextval(pg_get_serial_sequence('{table.name}', 'id')) "
-                                "FROM generate_series(1, :n)"), {"n": len(rows)}).scalars().all()
+        ids = conn.execute(text("SELECT nextval(CAST(:seq AS regclass)) FROM generate_series(1, :n)"),
+                           {"seq": _serial_sequence(conn, table.name), "n": len(rows)}).scalars().all()
         for row, new_id in zip(rows, ids, strict=True):
             row["id"] = new_id
     names = [c.name for c in table.columns if c.name in rows[0]]
     times = [name for name in names if isinstance(table.c[name].type, UTCDateTime)]
-
-    texts: dict[datetime, str] = {}  # created_at and excluded_at are one instant per batch
-
-    def utc_text(v: datetime) -> str:
-        t = texts.get(v)
-        if t is None:
-            t = texts[v] = v.astimezone(UTC).replace(tzinfo=None).isoformat()
-        return t
-
-    def record(row: dict) -> dict:
-        out = {name: row[name] for name in names}
+    if names != list(rows[0]):
+        rows = [{name: row[name] for name in names} for row in rows]
+    for i, row in enumerate(rows):
         for name in times:
-            v = out[name]
-            if v is not None:
-                out[name] = utc_text(v)
-        return out
-
-    payload = json.dumps([record(r) for r in rows], allow_nan=False)
+            v = row[name]
+            if v is not None and v.tzinfo is not UTC:
+                row = rows[i] = {**row, name: v.astimezone(UTC)}
+    payload = orjson.dumps(rows).decode()
     cols = ", ".join(f'"{name}"' for name in names)
     result = conn.execute(text(f'INSERT INTO "{table.name}" ({cols}) SELECT {cols} FROM '
                                f'json_populate_recordset(NULL::"{table.name}", CAST(:rows AS json))'
                                f"{suffix}"), {"rows": payload})
     return set(result.scalars().all()) if "RETURNING" in suffix else set()
+
+
+def _serial_sequence(conn: Any, table: str) -> str:
+    """The table's id sequence (looked up once per connection, not once per row)."""
+    cache = conn.info.setdefault("starcal_serial_sequences", {})
+    if table not in cache:
+        cache[table] = conn.execute(text("SELECT pg_get_serial_sequence(:t, 'id')"),
+                                    {"t": table}).scalar_one()
+    return cache[table]
 
 
 def set_exclusion(db: Session, actor: Any, row: m.Sighting, excluded: bool,

@@ -317,17 +317,30 @@ def _store_sightings(request: Request, response: Response, who: Principal, db: S
             db.rollback()  # a concurrent request stored the same client_id: read it back
             if attempt == 3:
                 raise
-    rows = [{**(row if isinstance(row, dict) else {c.key: getattr(row, c.key) for c in _COLUMNS}),
-             "stored_now": now} for row, now in stored]
+    rows = [_sighting_out(row, now) for row, now in stored]
     status = 201 if any(now for _, now in stored) else 200
-    body = _ONE.dump_json(_ONE.validate_python(rows[0])) if single else \
-        _MANY.dump_json(_MANY.validate_python(rows))
+    body = _ANSWER.dump_json(rows[0] if single else rows)
     return Response(body, status_code=status, media_type="application/json")
 
 
-_COLUMNS = tuple(m.Sighting.__table__.columns)
-_ONE = TypeAdapter(SightingOut)
-_MANY = TypeAdapter(list[SightingOut])
+#: SightingOut's fields in its order, each with the column it comes from
+_OUT_FIELDS = tuple((name, f.validation_alias if isinstance(f.validation_alias, str) else name)
+                    for name, f in SightingOut.model_fields.items() if name != "stored_now")
+#: the answer is serialized, not validated: the rows are this server's own typed values
+#: (stored rows or the validated input), so SightingOut's checks could only pass, and one
+#: pass of pydantic-core's serializer writes the same JSON (tests/api/test_api_sessions.py
+#: compares it with GET .../sightings, which goes through SightingOut)
+_ANSWER = TypeAdapter(Any)
+
+
+def _sighting_out(row: Any, stored_now: bool) -> dict:
+    """A stored sighting (column dict or ORM row) as SightingOut's fields, in its order."""
+    if isinstance(row, dict):
+        out = {name: row[col] for name, col in _OUT_FIELDS}
+    else:
+        out = {name: getattr(row, col) for name, col in _OUT_FIELDS}
+    out["stored_now"] = stored_now
+    return out
 
 
 @router.get("/{session_id}/sightings", response_model=list[SightingOut])

@@ -209,3 +209,12 @@ def test_passwords_are_argon2id_and_verify():
     assert verify_password(h, "correct horse battery")
     assert not verify_password(h, "correct horse battery!")
     assert not verify_password("not-a-hash", "x")
+
+
+def test_bulk_json_text_reads_back_as_given():
+    """The bulk inserts' JSON text: orjson, and json.dumps where orjson refuses (ints > 64 bits)."""
+    import json
+
+    for value in ({"a": 1.0000000000000002, "b": [1e-05, -0.0, "织女一"], "c": None},
+                  {"n": 2**70, "x": 0.1}):
+        assert json.loads(repo._json_text(value)) == value

@@ -14,6 +14,7 @@ observer, site, campaign, method, status and date range) and :func:`list_reducti
 from __future__ import annotations
 
 import contextlib
+import json
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
@@ -22,7 +23,20 @@ from typing import Any
 
 import numpy as np
 import orjson
-from sqlalchemy import Select, and_, func, insert, or_, select, text
+from sqlalchemy import (
+    JSON,
+    Boolean,
+    Select,
+    String,
+    and_,
+    cast,
+    func,
+    insert,
+    literal,
+    or_,
+    select,
+    text,
+)
 from sqlalchemy.orm import Session
 
 from . import models as m
@@ -264,11 +278,7 @@ def add_sightings(db: Session, actor: Any, session: m.ObservationSession,
     else:
         stored = _stored_by_client_id(db, session.id, list(first))
         new = [r for r in rows if r["client_id"] not in stored]
-        if new:
-            stmt = insert(table).returning(table.c.id, sort_by_parameter_order=True)
-            values = [{k: v for k, v in r.items() if k != "id"} for r in new]
-            for row, new_id in zip(new, conn.execute(stmt, values).scalars().all(), strict=True):
-                row["id"] = new_id
+        _insert_sqlite(conn, table, new)
         inserted = {r["id"] for r in new}
     new_ids = [row["id"] for row in rows if row["id"] in inserted]
     if new_ids:  # one audit entry per batch: who, when, and every id it stored
@@ -288,11 +298,76 @@ def add_sightings(db: Session, actor: Any, session: m.ObservationSession,
 
 
 def _stored_by_client_id(db: Session, session_id: int, client_ids: list[str]) -> dict[str, m.Sighting]:
+    """The session's stored rows among ``client_ids`` (one JSON array parameter, however
+    many: the usual answer, none, costs no ORM work)."""
     if not client_ids:
         return {}
-    q = select(m.Sighting).where(m.Sighting.session_id == session_id,
-                                 m.Sighting.client_id.in_(set(client_ids)))
-    return {row.client_id: row for row in db.scalars(q)}
+    sighting = m.Sighting.__table__
+    given_json = literal(_json_text(sorted(set(client_ids))), String)
+    if db.get_bind().dialect.name == "sqlite":
+        given = select(func.json_each(given_json).table_valued("value").c.value)
+    else:
+        given = select(func.json_array_elements_text(cast(given_json, JSON)))
+    ids = db.scalars(select(sighting.c.id).where(sighting.c.session_id == session_id,
+                                                 sighting.c.client_id.in_(given))).all()
+    if not ids:
+        return {}
+    return {row.client_id: row for row in db.scalars(select(m.Sighting).where(m.Sighting.id.in_(ids)))}
+
+
+def _json_text(value: Any) -> str:
+    """JSON text by orjson (one C pass); json.dumps for what orjson refuses (integers beyond
+    64 bits), never NaN or Infinity (validation refused them already)."""
+    try:
+        return orjson.dumps(value).decode()
+    except TypeError:
+        return json.dumps(value, allow_nan=False)
+
+
+def _sqlite_instant(v: datetime | None) -> str | None:
+    """An instant as SQLAlchemy stores a DateTime on SQLite: naive UTC, microseconds."""
+    if v is None:
+        return None
+    return v.astimezone(UTC).replace(tzinfo=None).isoformat(" ", "microseconds")
+
+
+def _insert_sqlite(conn: Any, table: Any, rows: list[dict]) -> None:
+    """SQLite bulk insert: one ``executemany`` of plain tuples, the values converted as the
+    column types would (JSON text, naive UTC text, 0/1), ids assigned from the table's
+    largest: the transaction began with ``BEGIN IMMEDIATE`` (db/session.py), so no other
+    writer can take them meanwhile. Sets ``row["id"]``."""
+    if not rows:
+        return
+    first = conn.exec_driver_sql(f'SELECT coalesce(max(id), 0) FROM "{table.name}"').scalar_one()
+    for new_id, row in enumerate(rows, first + 1):
+        row["id"] = new_id
+    names = [c.name for c in table.columns if c.name in rows[0]]
+    convert = []
+    for i, name in enumerate(names):
+        kind = table.c[name].type
+        if isinstance(kind, UTCDateTime):
+            convert.append((i, _sqlite_instant))
+        elif isinstance(kind, JSON):
+            convert.append((i, lambda v: None if v is None else _json_text(v)))
+        elif isinstance(kind, Boolean):
+            convert.append((i, lambda v: None if v is None else int(v)))
+    cache: dict[Any, Any] = {}  # created_at, excluded_at: one instant per batch
+
+    def values(row: dict) -> tuple:
+        out = [row[name] for name in names]
+        for i, f in convert:
+            v = out[i]
+            if isinstance(v, datetime):
+                t = cache.get(v)
+                out[i] = t if t is not None else cache.setdefault(v, f(v))
+            else:
+                out[i] = f(v)
+        return tuple(out)
+
+    cols = ", ".join(f'"{name}"' for name in names)
+    marks = ", ".join("?" for _ in names)
+    conn.exec_driver_sql(f'INSERT INTO "{table.name}" ({cols}) VALUES ({marks})',
+                         [values(row) for row in rows])
 
 
 def _insert_json(conn: Any, table: Any, rows: list[dict], assign_ids: bool = False,

@@ -19,6 +19,7 @@ import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from datetime import UTC, date, datetime, time, timedelta
+from operator import attrgetter, itemgetter
 from typing import Any
 
 import numpy as np
@@ -224,6 +225,13 @@ SIGHTING_COLUMNS = (
 )
 
 
+#: a stored sighting's columns, in the order add_sightings builds (and answers) them
+_ROW_KEYS = ("id", "session_id", "client_id", *SIGHTING_COLUMNS, "group_label", "pair_label", "raw",
+             "created_by_id", "created_at", "excluded", "exclusion_reason", "excluded_by_id",
+             "excluded_at")
+_sighting_values = attrgetter("client_id", *SIGHTING_COLUMNS, "group", "pair")
+
+
 def list_sightings(db: Session, session_id: int) -> Sequence[m.Sighting]:
     return db.scalars(select(m.Sighting).where(m.Sighting.session_id == session_id)
                       .order_by(m.Sighting.id)).all()
@@ -252,6 +260,7 @@ def add_sightings(db: Session, actor: Any, session: m.ObservationSession,
     rows: list[dict] = []  # one per sighting to store: the first of each client_id
     slots: list[tuple[int, bool]] = []  # per item: (its row, whether it is the first)
     first: dict[str, int] = {}
+    included = (user_id, now, False, None, None, None)  # created_by_id .. excluded_at
     for s, raw in items:
         if s.client_id and s.client_id in first:
             slots.append((first[s.client_id], False))
@@ -259,15 +268,10 @@ def add_sightings(db: Session, actor: Any, session: m.ObservationSession,
         if s.client_id:
             first[s.client_id] = len(rows)
         slots.append((len(rows), True))
-        rows.append({
-            "id": None, "session_id": session.id, "client_id": s.client_id,
-            **{k: getattr(s, k) for k in SIGHTING_COLUMNS},
-            "group_label": s.group, "pair_label": s.pair, "raw": raw,
-            "created_by_id": user_id, "created_at": now, "excluded": bool(s.excluded),
-            "exclusion_reason": s.exclusion_reason if s.excluded else None,
-            "excluded_by_id": user_id if s.excluded else None,
-            "excluded_at": now if s.excluded else None,
-        })
+        row = dict(zip(_ROW_KEYS, (None, session.id, *_sighting_values(s), raw, *(
+            (user_id, now, True, s.exclusion_reason, user_id, now) if s.excluded else included)),
+            strict=True))
+        rows.append(row)
     conn = db.connection()  # Core bulk inserts: no ORM bookkeeping for thousands of rows
     table = m.Sighting.__table__
     if conn.dialect.name == "postgresql":
@@ -353,8 +357,10 @@ def _insert_sqlite(conn: Any, table: Any, rows: list[dict]) -> None:
             convert.append((i, lambda v: None if v is None else int(v)))
     cache: dict[Any, Any] = {}  # created_at, excluded_at: one instant per batch
 
+    getter = itemgetter(*names)
+
     def values(row: dict) -> tuple:
-        out = [row[name] for name in names]
+        out = list(getter(row))
         for i, f in convert:
             v = out[i]
             if isinstance(v, datetime):

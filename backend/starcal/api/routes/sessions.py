@@ -8,6 +8,7 @@ Status: draft → submitted → approved | returned; returned → submitted (or 
 from __future__ import annotations
 
 from datetime import date
+from operator import attrgetter, itemgetter
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Query, Request, Response
@@ -333,12 +334,15 @@ _OUT_FIELDS = tuple((name, f.validation_alias if isinstance(f.validation_alias, 
 _ANSWER = TypeAdapter(Any)
 
 
+_OUT_NAMES = tuple(name for name, _ in _OUT_FIELDS)
+_from_dict = itemgetter(*(col for _, col in _OUT_FIELDS))
+_from_row = attrgetter(*(col for _, col in _OUT_FIELDS))
+
+
 def _sighting_out(row: Any, stored_now: bool) -> dict:
     """A stored sighting (column dict or ORM row) as SightingOut's fields, in its order."""
-    if isinstance(row, dict):
-        out = {name: row[col] for name, col in _OUT_FIELDS}
-    else:
-        out = {name: getattr(row, col) for name, col in _OUT_FIELDS}
+    out = dict(zip(_OUT_NAMES, _from_dict(row) if isinstance(row, dict) else _from_row(row),
+                   strict=True))
     out["stored_now"] = stored_now
     return out
 

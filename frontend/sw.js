@@ -6,13 +6,14 @@
 // (plotly.js, 4.8 MB) come from the cache first and are refreshed in the background, so a
 // repeat visit does not wait for them and the review pages open offline after one visit.
 
-const CACHE = "starcal-field-v3";
+const CACHE = "starcal-field-v4";
 const SHELL = [
   "/", "/index.html", "/i18n.js", "/night.js", "/css/field.css", "/manifest.webmanifest", "/icon.svg",
   "/js/app.js", "/js/api.js", "/js/angles.js", "/js/clock.js", "/js/outbox.js", "/js/sync.js",
   "/js/state.js", "/js/ui.js", "/js/plan.js", "/js/observe.js", "/js/sessions.js", "/js/arcmath.js",
   "/js/loop_messages.js", "/js/submit.js", "/js/sessionlist.js",
   "/js/aid_messages.js", "/js/wakelock.js", "/js/netstatus.js", "/js/pointnow.js", "/js/wrongstar.js",
+  "/js/registry.js", "/js/registry_messages.js",
 ];
 // kept too, but not required for the field app to install (a failure here is tolerated)
 const REVIEW = [
@@ -21,7 +22,7 @@ const REVIEW = [
   "/review/session.js", "/review/sessionview.js", "/review/report.js", "/review/downloads.js", "/review/offline.js",
   "/vendor/plotly.min.js",
 ];
-const CACHED_API = ["/api/v1/planner", "/api/v1/instruments"];
+const CACHED_API = ["/api/v1/planner", "/api/v1/instruments", "/api/v1/sites", "/api/v1/base-points"];
 
 self.addEventListener("install", (event) => {
   event.waitUntil(caches.open(CACHE)

@@ -9,6 +9,7 @@ import * as outbox from "./outbox.js";
 import { initObserve, refreshObserve } from "./observe.js";
 import { initPlan, refreshPlan } from "./plan.js";
 import { initNetStatus, probe, render as renderNet } from "./netstatus.js";
+import { initRegistry, loadRegistry, pickedIds, pickedSite, renderRegistry } from "./registry.js";
 import { refreshSessionList } from "./sessionlist.js";
 import { addPending, noteFor } from "./sessions.js";
 import { resetSession, save, state } from "./state.js";
@@ -100,6 +101,7 @@ function renderAll() {
   renderNet();
   renderUnsynced();
   renderClock();
+  renderRegistry();
   const view = VIEWS.find((v) => !$(`#view-${v}`).hidden);
   if (view === "plan") refreshPlan();
   if (view === "observe") refreshObserve();
@@ -143,20 +145,10 @@ async function afterLogin() {
   clockTimer ??= setInterval(() => { if (navigator.onLine) measureClock(); }, 10 * 60 * 1000);
   startSync();
   show(state.session ? state.view || "observe" : "setup");
-  loadInstruments();
+  loadRegistry();
 }
 
 // --- session setup ---------------------------------------------------------------------
-
-async function loadInstruments() {
-  const sel = $("#setup-instrument");
-  const r = await api.call("GET", "/api/v1/instruments");
-  const kept = JSON.parse(localStorage.getItem("starcal.instruments") || "[]");
-  const list = r.ok && Array.isArray(r.data) ? r.data : kept;
-  if (r.ok) localStorage.setItem("starcal.instruments", JSON.stringify(list));
-  sel.replaceChildren(h("option", { value: "", "data-i18n": "setup.instrument_none" }, t("setup.instrument_none")),
-    ...list.map((i) => h("option", { value: String(i.id) }, `${i.kind} ${i.model || ""} #${i.serial}`)));
-}
 
 function refreshSetup() {
   const user = api.user();
@@ -231,15 +223,18 @@ function initSetup() {
     if (problems.length) return showProblems(form, problems);
     const method = $("#setup-method").value;
     const instrumentText = $("#setup-instrument-text").value.trim();
-    const site = { latitude_deg: lat, longitude_deg: lon, height_m: height, approximate: $("#setup-approx").checked };
+    const registered = pickedSite();
+    const site = registered
+      ? { latitude_deg: registered.latitude_deg, longitude_deg: registered.longitude_deg,
+        height_m: registered.height_m, approximate: registered.approximate }
+      : { latitude_deg: lat, longitude_deg: lon, height_m: height, approximate: $("#setup-approx").checked };
     const body = {
       method,
       title: [instrumentText, api.user()?.username].filter(Boolean).join(" · ") || null,
-      site,
+      ...(registered ? {} : { site }), // a registered site goes by its id (pickedIds)
+      ...pickedIds(),
       ...meteo,
     };
-    const inst = $("#setup-instrument").value;
-    if (inst) body.instrument_id = Number(inst);
     const key = outbox.uuid();
     body.notes = noteFor(key);
     body.started_at = clock.isoUtc(clock.nowMs()); // the tablet's instant, kept when created offline
@@ -303,6 +298,7 @@ async function boot() {
   document.documentElement.lang = getLanguage();
   initHeader();
   initLogin();
+  initRegistry();
   initSetup();
   initPlan();
   initObserve();

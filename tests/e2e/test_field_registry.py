@@ -1,0 +1,96 @@
+"""Registered sites, base points and instruments picked on the tablet's session set-up: the
+session is created with their ids (no inline site), the lists work offline from the kept copy,
+and the review pages show the site by its name, in the session facts and in the Site filter."""
+
+from __future__ import annotations
+
+import uuid
+
+import pytest
+from e2e_support import wait_js
+from field_ui import METEO, TRUE_SITE, login
+from review_seed import sign_in
+
+pytestmark = pytest.mark.browser
+
+
+@pytest.fixture
+def register(api_client):
+    """A site, a base point on it, a base point elsewhere and an instrument, uniquely named."""
+    tag = uuid.uuid4().hex[:6]
+    site = api_client.post("/api/v1/sites", json={
+        "name": f"Xinglong {tag}", "latitude_deg": TRUE_SITE.latitude_deg,
+        "longitude_deg": TRUE_SITE.longitude_deg, "height_m": TRUE_SITE.height_m}).json()
+    other = api_client.post("/api/v1/sites", json={
+        "name": f"Elsewhere {tag}", "latitude_deg": 30.5, "longitude_deg": 114.3}).json()
+    bp = api_client.post("/api/v1/base-points", json={
+        "name": f"Pillar A {tag}", "site_id": site["id"], "latitude_deg": 40.00012,
+        "longitude_deg": 116.30021, "height_m": 51.0}).json()
+    far = api_client.post("/api/v1/base-points", json={
+        "name": f"Pillar Z {tag}", "site_id": other["id"], "latitude_deg": 30.5,
+        "longitude_deg": 114.3}).json()
+    inst = api_client.post("/api/v1/instruments", json={
+        "kind": "theodolite", "model": "T3", "serial": f"R{tag}"}).json()
+    for row in (site, other, bp, far, inst):
+        assert "id" in row, row
+    return {"site": site, "bp": bp, "far": far, "inst": inst}
+
+
+def options(page, sel: str) -> list[str]:
+    return page.eval_on_selector_all(f"{sel} option", "els => els.map((e) => e.value)")
+
+
+def test_session_from_a_registered_site_is_named_on_the_review_pages(new_context, make_user, api_client,
+                                                                     register):
+    user = make_user("observer")
+    ctx = new_context()
+    page = ctx.new_page()
+    login(page, *user)
+    site, bp, far, inst = register["site"], register["bp"], register["far"], register["inst"]
+    page.wait_for_selector(f"#setup-site option[value='{site['id']}']", state="attached")
+
+    # offline after one visit: the kept lists fill the pickers
+    wait_js(page, "navigator.serviceWorker && navigator.serviceWorker.controller !== null")
+    ctx.set_offline(True)
+    page.reload()
+    page.wait_for_selector("body[data-ready=true]")
+    page.wait_for_selector("#net-status[data-online=false]")
+    wait_js(page, "Number(document.body.dataset.registry || 0) > 0")
+    assert str(site["id"]) in options(page, "#setup-site")
+    assert str(inst["id"]) in options(page, "#setup-instrument")
+    ctx.set_offline(False)
+    page.wait_for_selector("#net-status[data-online=true]")
+
+    # picking the site fills and locks its coordinates; only its base points are offered
+    page.select_option("#setup-method", "arc_length")
+    page.select_option("#setup-site", str(site["id"]))
+    assert page.input_value("#setup-lat") == "40°00′00.00″"
+    assert page.input_value("#setup-lon") == "116°18′00.00″"
+    assert page.get_attribute("#setup-lat", "readonly") is not None
+    assert site["name"] in page.inner_text("#site-source")
+    bps = options(page, "#setup-base-point")
+    assert str(bp["id"]) in bps and str(far["id"]) not in bps
+    page.select_option("#setup-base-point", str(bp["id"]))
+    page.select_option("#setup-instrument", str(inst["id"]))
+    page.fill("#meteo-t", f"{METEO.temperature_c:g}")
+    page.click("#setup-start")
+    page.wait_for_selector("#view-plan:not([hidden])")
+    sid = int(page.evaluate("window.starcalField.state.session.id"))
+    stored = api_client.get(f"/api/v1/sessions/{sid}").json()
+    ids = (stored["site_id"], stored["base_point_id"], stored["instrument_id"])
+    assert ids == (site["id"], bp["id"], inst["id"])
+    assert stored["site"] is None  # by its id, not an "(inline)" copy
+    assert page.evaluate("window.starcalField.state.session.site.latitude_deg") == TRUE_SITE.latitude_deg
+
+    # "not registered" unlocks the coordinates again
+    page.click("#tabs button[data-view=setup]")
+    page.select_option("#setup-site", "")
+    assert page.get_attribute("#setup-lat", "readonly") is None
+    assert page.inner_text("#site-source") == ""
+
+    # the review pages name the site: the session facts and the dashboard's Site filter
+    sign_in(page, f"/review/session.html?id={sid}", user)
+    assert site["name"] in page.inner_text("#fact-site")
+    sign_in(page, "/review/", user)
+    names = page.eval_on_selector_all("#site_id option", "els => els.map((e) => e.textContent)")
+    assert site["name"] in names

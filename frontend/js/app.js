@@ -322,5 +322,5 @@ async function boot() {
   document.body.dataset.ready = "true";
 }
 
-window.starcalField = { state, outbox, syncNow, parseAngle };
+window.starcalField = { state, outbox, syncNow, parseAngle, nowMs: clock.nowMs };
 boot();

@@ -12,6 +12,7 @@ import * as api from "./api.js";
 import { formatDms } from "./angles.js";
 import { provisionalArc } from "./arcmath.js";
 import * as clock from "./clock.js";
+import { byCrossing, renderCrossings, renderReadingCheck, tickCrossings } from "./crossings.js";
 import * as outbox from "./outbox.js";
 import { starName } from "./plan.js";
 import { pointNow } from "./pointnow.js";
@@ -304,8 +305,7 @@ function starCounts(g) {
 
 function nextPlanStar() {
   const counts = starCounts(state.ea.group);
-  const stars = state.plan?.method === "equal_altitude" ? state.plan.stars : [];
-  return stars.find((s) => !counts.has(s.target))?.target || "";
+  return byCrossing(state.plan).find((s) => !counts.has(s.target))?.target || "";
 }
 
 function renderEa() {
@@ -345,6 +345,8 @@ function renderEa() {
   const missingQ = ["NE", "SE", "SW", "NW"].filter((q) => !quads.has(q));
   if (counts.size >= 4 && missingQ.length) warnings.push(t("ea.warn_quadrant", { q: missingQ.join(", ") }));
   $("#ea-warnings").replaceChildren(...warnings.map((w) => h("li", {}, w)));
+  renderReadingCheck(state.plan, gr[gr.length - 1]);
+  renderCrossings(state.plan, counts, star);
   const m0el = $("#ea-m0");
   if (eaReport && eaReport.group === g) {
     m0el.textContent = t("ea.m0", { m0: fmt(eaReport.unit_weight_rms_arcsec, 2), lat: formatDms(eaReport.latitude_deg, 1), lon: formatDms(eaReport.longitude_deg, 1) });
@@ -636,7 +638,7 @@ export function initObserve() {
     save();
     refreshObserve();
   });
-  setInterval(() => { tickTimer(); tickCountdown(); }, 250);
+  setInterval(() => { tickTimer(); tickCountdown(); if (state.session?.method === "equal_altitude") tickCrossings(); }, 250);
   setInterval(() => {
     if (state.session?.method === "arc_length" && !$("#view-observe").hidden) renderWhereNow();
   }, 1000);

@@ -57,6 +57,12 @@ function fillBasePoints() {
   sel.value = shown.some((b) => String(b.id) === was) ? was : "";
 }
 
+/** A registered site's coordinates by id from the kept list ({} when unknown to this tablet). */
+export function registeredSite(id) {
+  const s = (lists.sites.length ? lists.sites : kept("sites")).find((x) => x.id === id);
+  return s ? { latitude_deg: s.latitude_deg, longitude_deg: s.longitude_deg, height_m: s.height_m, approximate: s.approximate } : {};
+}
+
 /** The picked registered site, or null (coordinates typed). */
 export function pickedSite() {
   const id = $("#setup-site").value;

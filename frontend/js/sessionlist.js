@@ -6,6 +6,7 @@
 import { t } from "../i18n.js";
 import * as api from "./api.js";
 import "./loop_messages.js";
+import { registeredSite } from "./registry.js";
 import { pendingSessions } from "./sessions.js";
 import { resetSession, save, state } from "./state.js";
 import { rememberServerSession, statusText } from "./submit.js";
@@ -32,7 +33,8 @@ async function readList() {
 function sessionFromServer(s) {
   const key = KEY_IN_NOTES.exec(s.notes || "")?.[1] || `server-${s.id}`;
   return {
-    key, id: s.id, method: s.method, title: s.title, site: s.site || {}, status: s.status,
+    key, id: s.id, method: s.method, title: s.title, site: s.site || registeredSite(s.site_id), status: s.status,
+    options: s.options || {},
     review_comment: s.review_comment || "", approved_reduction_version: s.approved_reduction_version ?? null,
     meteo: { temperature_c: s.temperature_c ?? 10, pressure_hpa: s.pressure_hpa ?? 1013, relative_humidity: s.relative_humidity ?? 0.5 },
     started_at: s.started_at, created_ms: Date.parse(s.created_at),

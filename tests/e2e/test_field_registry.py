@@ -88,6 +88,18 @@ def test_session_from_a_registered_site_is_named_on_the_review_pages(new_context
     assert page.get_attribute("#setup-lat", "readonly") is None
     assert page.inner_text("#site-source") == ""
 
+    # a typed-site session, then the registered one opened again from the Sessions list: it
+    # plans with the registered site's coordinates (the server sends only its id)
+    page.click("#setup-start")
+    page.wait_for_selector("#view-plan:not([hidden])")
+    assert page.evaluate("window.starcalField.state.session.id") != sid
+    page.click("#tabs button[data-view=sessions]")
+    page.click(f".open-session[data-session-id='{sid}']")
+    wait_js(page, f"window.starcalField.state.session.id === {sid}")
+    got = page.evaluate("window.starcalField.state.session.site")
+    assert (got["latitude_deg"], got["longitude_deg"], got["height_m"]) == (
+        TRUE_SITE.latitude_deg, TRUE_SITE.longitude_deg, TRUE_SITE.height_m)
+
     # the review pages name the site: the session facts and the dashboard's Site filter
     sign_in(page, f"/review/session.html?id={sid}", user)
     assert site["name"] in page.inner_text("#fact-site")

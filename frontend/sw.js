@@ -14,6 +14,7 @@ const SHELL = [
   "/js/loop_messages.js", "/js/submit.js", "/js/sessionlist.js",
   "/js/aid_messages.js", "/js/wakelock.js", "/js/netstatus.js", "/js/pointnow.js", "/js/wrongstar.js",
   "/js/registry.js", "/js/registry_messages.js", "/js/crossings.js", "/js/crossing_messages.js",
+  "/js/pairguard.js", "/js/guard_messages.js",
 ];
 // kept too, but not required for the field app to install (a failure here is tolerated)
 const REVIEW = [

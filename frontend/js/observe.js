@@ -15,6 +15,7 @@ import * as clock from "./clock.js";
 import { byCrossing, renderCrossings, renderReadingCheck, tickCrossings } from "./crossings.js";
 import * as outbox from "./outbox.js";
 import { starName } from "./plan.js";
+import { pairLimit, pairVerdict, timerText } from "./pairguard.js";
 import { pointNow } from "./pointnow.js";
 import { checkReading, showWrongStar } from "./wrongstar.js";
 import { save, state } from "./state.js";
@@ -28,7 +29,7 @@ let rows = []; // outbox records of the current session the server has not refus
 let allRows = []; // all of them, for the sightings table
 let arcReport = null;
 let eaReport = null;
-let lastFlag = "";
+let lastPair = null; // {lim, dt} of the last saved star: its verdict, redrawn in the current language
 let shownTarget = null; // which step / star last filled the target input (never overwrite typing)
 let offeredValue = ""; // what the app last put in the target input (or what a saved sighting used)
 
@@ -144,12 +145,16 @@ function tickTimer() {
     const startMs = Date.parse(p.data.utc);
     const nowMs = mark ? mark.ms : clock.nowMs();
     const s = (nowMs - startMs) / 1000;
-    const tol = toleranceFor($("#obs-target").value.trim() || e.target);
-    el.textContent = t("arc.pair_timer", { s: s.toFixed(1), tol: tol ?? "—" });
-    el.classList.toggle("over", tol !== null && s > tol);
+    const lim = pairLimit(state.session, toleranceFor($("#obs-target").value.trim() || e.target));
+    el.textContent = timerText(lim, s);
+    el.dataset.s = s.toFixed(1);
+    el.dataset.mode = lim.mode;
+    el.dataset.limit = String(lim.limit_s ?? "");
+    el.classList.toggle("over", lim.limit_s !== null && s > lim.limit_s);
   } else {
-    el.textContent = lastFlag || t("arc.pair_timer_idle");
-    el.classList.toggle("over", lastFlag.startsWith("!"));
+    const flag = lastPair ? pairVerdict(lastPair.lim, lastPair.dt) : "";
+    el.textContent = flag || t("arc.pair_timer_idle");
+    el.classList.toggle("over", flag.startsWith("!"));
   }
 }
 
@@ -206,9 +211,9 @@ function renderArcPairs() {
   const provisional = provisionalPairs();
   const pairs = arcPairs();
   let nProvisional = 0;
-  table($("#pairs-table"), ["#", t("plan.star"), t("arc.dt"), t("plan.tol1"), t("arc.residual")],
+  table($("#pairs-table"), ["#", t("plan.star"), t("arc.dt"), pairLimit(state.session, null).mode === "classic" ? t("plan.tol1") : t("guard.column"), t("arc.residual")],
     pairs.map((p, i) => {
-      const tol = toleranceFor(p.star.data.target);
+      const tol = pairLimit(state.session, toleranceFor(p.star.data.target)).limit_s;
       const rep = byStar.get(p.starIndex);
       const prov = rep ? null : provisional.byStar.get(p.star.client_id);
       if (prov) nProvisional += 1;
@@ -513,12 +518,9 @@ async function saveSightingInner() {
     if (!isPolaris(target)) {
       const p = lastPolaris();
       const dt = p ? (Date.parse(data.utc) - Date.parse(p.data.utc)) / 1000 : null;
-      const tol = toleranceFor(target);
-      lastFlag = dt !== null && tol !== null
-        ? (dt > tol ? `! ${t("arc.out_of_window", { dt: dt.toFixed(1), tol })}` : t("arc.in_window", { dt: dt.toFixed(1), tol }))
-        : "";
+      lastPair = { lim: pairLimit(state.session, toleranceFor(target)), dt };
     } else {
-      lastFlag = "";
+      lastPair = null;
     }
     state.arc.step = (state.arc.step || 0) + 1;
   } else {

@@ -27,6 +27,7 @@ export function rememberServerSession(s) {
   state.session.status = s.status;
   state.session.review_comment = s.review_comment || "";
   state.session.approved_reduction_version = s.approved_reduction_version ?? null;
+  state.session.options = s.options || {}; // e.g. mode, max_gap_s (js/pairguard.js)
   save();
 }
 

@@ -7,6 +7,7 @@ meteo), an elevation index error and noise: so the server's reductions have a me
 
 from __future__ import annotations
 
+import json
 from dataclasses import dataclass
 
 import numpy as np
@@ -131,3 +132,14 @@ def enter_sighting(page, instrument: Instrument, target: str | None = None, as_d
 
 def unsynced(page) -> int:
     return int(page.get_attribute("#unsynced", "data-count"))
+
+
+def set_session_options(page, api_client, session_id: int, options: dict) -> None:
+    """Set the session's method options on the server (as a supervisor would) and let the tablet
+    read them back through its Sessions list, as it does whenever the list is read."""
+    r = api_client.patch(f"/api/v1/sessions/{session_id}", json={"options": options})
+    assert r.status_code == 200, r.text
+    page.click("#tabs button[data-view=sessions]")
+    for key, value in options.items():
+        kept = f"(window.starcalField.state.session.options || {{}})[{json.dumps(key)}]"
+        wait_js(page, f"JSON.stringify({kept}) === {json.dumps(json.dumps(value))}")

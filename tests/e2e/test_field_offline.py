@@ -5,7 +5,15 @@ from __future__ import annotations
 
 import pytest
 from e2e_support import wait_js
-from field_ui import Instrument, compute_plan, enter_sighting, login, open_observe, start_session
+from field_ui import (
+    Instrument,
+    compute_plan,
+    enter_sighting,
+    login,
+    open_observe,
+    set_session_options,
+    start_session,
+)
 from playwright.sync_api import expect
 
 pytestmark = pytest.mark.browser
@@ -38,6 +46,8 @@ def test_offline_reload_and_restart_store_each_sighting_once(new_context, server
     login(page)
     session_id = start_session(page, "arc_length")
     plan = compute_plan(page)
+    # classic mode: the pair timer holds the untimed tolerance (compensated: the 324 s drift guard)
+    set_session_options(page, api_client, session_id, {"mode": "classic"})
     wait_js(page, "navigator.serviceWorker && navigator.serviceWorker.controller !== null")
     open_observe(page)
     instrument = Instrument(seed=11)

@@ -60,7 +60,7 @@ export function tickCrossings() {
     if (left >= 0 && next === null) next = li;
     li.querySelector(".left").textContent = left >= 0 ? t("cross.in", { left: mmss(left) }) : t("cross.ago", { ago: mmss(-left) });
   }
-  for (const li of $("#ea-crossings").children) li.classList.toggle("next", li === next);
+  for (const li of $("#ea-crossings").children) li.classList.toggle("upcoming", li === next);
 }
 
 /** Questions about one saved reading: [{kind, text}] (empty when it looks right). */

@@ -25,7 +25,8 @@ def aim_at(page, target: str) -> None:
     page.dispatch_event("#obs-target", "change")
 
 
-def test_compensated_timer_holds_the_drift_guard_and_classic_the_tolerance(new_context, api_client):
+def test_compensated_timer_holds_the_drift_guard_and_classic_the_tolerance(new_context, api_client,
+                                                                           test_output):
     page = new_context().new_page()
     login(page)
     sid = start_session(page, "arc_length")
@@ -60,6 +61,7 @@ def test_compensated_timer_holds_the_drift_guard_and_classic_the_tolerance(new_c
     assert timer.inner_text().startswith("! Polaris was read")
     assert "more than the drift guard of 2 s" in timer.inner_text()
     expect(page.locator("#pairs-table tbody tr.flag")).to_have_count(2)  # both pairs exceed 2 s
+    page.screenshot(path=str(test_output / "field-arc-drift-guard.png"), full_page=True)
     page.select_option("#lang", "zh-CN")
     wait_js(page, "document.querySelector('#pair-timer').textContent.includes('漂移限 2 秒')")
     page.select_option("#lang", "en")

@@ -23,7 +23,7 @@ BOARD = """() => {
           rows: [...document.querySelectorAll('#ea-crossings li')].map((li) => ({
             target: li.dataset.target, crossing_ms: Number(li.dataset.crossingMs),
             left_s: Number(li.dataset.leftS), text: li.querySelector('.left').textContent,
-            next: li.classList.contains('next'), crossed: li.classList.contains('crossed')}))};
+            next: li.classList.contains('upcoming'), crossed: li.classList.contains('crossed')}))};
 }"""
 
 
@@ -46,7 +46,7 @@ def kinds(page) -> list[str]:
     return page.eval_on_selector_all("#ea-reading-check li", "els => els.map((e) => e.dataset.kind)")
 
 
-def test_live_utc_crossing_countdowns_and_reading_checks(new_context):
+def test_live_utc_crossing_countdowns_and_reading_checks(new_context, test_output):
     ctx = new_context()
     ctx.add_init_script(SKEWED_CLOCK)
     page = ctx.new_page()
@@ -104,6 +104,7 @@ def test_live_utc_crossing_countdowns_and_reading_checks(new_context):
     sight(page, past["target"], past["azimuth_deg"], ALTITUDE + 2.0)
     assert kinds(page) == ["altitude"]
     assert "2.00°" in page.inner_text("#ea-reading-check")
+    page.screenshot(path=str(test_output / "field-ea-crossings.png"), full_page=True)
     # in 简体中文
     page.select_option("#lang", "zh-CN")
     wait_js(page, "document.querySelector('#ea-reading-check').textContent.includes('本组高度')")

@@ -41,7 +41,7 @@ def options(page, sel: str) -> list[str]:
 
 
 def test_session_from_a_registered_site_is_named_on_the_review_pages(new_context, make_user, api_client,
-                                                                     register):
+                                                                     register, test_output):
     user = make_user("observer")
     ctx = new_context()
     page = ctx.new_page()
@@ -72,6 +72,7 @@ def test_session_from_a_registered_site_is_named_on_the_review_pages(new_context
     assert str(bp["id"]) in bps and str(far["id"]) not in bps
     page.select_option("#setup-base-point", str(bp["id"]))
     page.select_option("#setup-instrument", str(inst["id"]))
+    page.screenshot(path=str(test_output / "field-setup-registered-site.png"), full_page=True)
     page.fill("#meteo-t", f"{METEO.temperature_c:g}")
     page.click("#setup-start")
     page.wait_for_selector("#view-plan:not([hidden])")

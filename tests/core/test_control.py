@@ -67,7 +67,8 @@ def test_a_blunder_is_out_and_does_not_inflate_the_others_limits():
     shifted = xs + [8.0]
     robust = control.leave_one_out(shifted, [True] * len(shifted))[-1]
     assert control.classify(8.0, robust) == "out"
-    assert reporting.classify(8.0, reporting.control_limits(shifted)) == "in"
+    mean_sigma = reporting.control_limits(shifted)
+    assert abs(8.0 - mean_sigma.mean) < 2 * mean_sigma.sigma
 
 
 def test_not_enough_history_below_the_minimum():

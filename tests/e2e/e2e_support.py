@@ -5,6 +5,7 @@ Kept out of conftest.py so test helpers can import them by a unique module name.
 
 from __future__ import annotations
 
+import io
 import os
 import socket
 import subprocess
@@ -118,3 +119,16 @@ def wait_js(page, expression: str, timeout: float = 20_000) -> None:
                 raise
         assert time.monotonic() < deadline, f"timed out waiting for {expression}"
         time.sleep(0.05)
+
+
+#: the PDF's typographic ligatures (ﬀ, ﬁ, ...) read back as the letters that were printed
+LIGATURES = str.maketrans({"ﬀ": "ff", "ﬁ": "fi", "ﬂ": "fl", "ﬃ": "ffi", "ﬄ": "ffl", "ﬅ": "st", "ﬆ": "st"})
+
+
+def pdf_text(pdf: bytes) -> tuple[str, int]:
+    """The text of a printed PDF (whitespace collapsed, ligatures as letters) and its page count."""
+    from pypdf import PdfReader
+
+    reader = PdfReader(io.BytesIO(pdf))
+    text = "\n".join(p.extract_text() for p in reader.pages)
+    return " ".join(text.translate(LIGATURES).split()), len(reader.pages)

@@ -13,11 +13,9 @@
 
 from __future__ import annotations
 
-import io
-
 import httpx
 import pytest
-from pypdf import PdfReader
+from e2e_support import pdf_text
 from review_seed import ARC_FIT_TERMS, pointing_seeded_once, seeded_once, sign_in
 
 DESK = {"width": 1280, "height": 1000}
@@ -183,7 +181,7 @@ def test_arc_research_mode_in_printed_report(new_context, seeded, pm_seeded, tes
     page.screenshot(path=str(test_output / "review-arc-research-report-print.png"), full_page=True)
     pdf = page.pdf(path=str(test_output / "review-arc-research-report.pdf"), format="A4",
                    print_background=True)
-    text = " ".join("\n".join(p.extract_text() for p in PdfReader(io.BytesIO(pdf)).pages).split())
+    text, _ = pdf_text(pdf)
     assert "Pointing terms from arc residuals" in text and pm_seeded.model_name in text
     for k, v in pm_seeded.arc_report["pointing_fit"]["terms"].items():
         assert f"{v:.3f}" in text, k

@@ -4,10 +4,8 @@ text back: instrument, observer, site, method, the numbers, the rule checks and 
 
 from __future__ import annotations
 
-import io
-
 import pytest
-from pypdf import PdfReader
+from e2e_support import pdf_text
 from review_seed import seeded_once, sign_in
 
 
@@ -15,16 +13,10 @@ from review_seed import seeded_once, sign_in
 def seeded(server_url, api_client, make_user, api_token):
     return seeded_once(server_url, api_client, make_user, api_token)
 
-LIGATURES = str.maketrans({"ﬀ": "ff", "ﬁ": "fi", "ﬂ": "fl", "ﬃ": "ffi", "ﬄ": "ffl", "ﬅ": "st", "ﬆ": "st"})
-
-
 def _pdf_text(page, path) -> tuple[str, int]:
     page.emulate_media(media="print")
     pdf = page.pdf(path=str(path), format="A4", print_background=True)
-    reader = PdfReader(io.BytesIO(pdf))
-    text = "\n".join(p.extract_text() for p in reader.pages)
-    # the PDF's typographic ligatures (ﬀ, ﬁ, ...) read back as the letters that were printed
-    return " ".join(text.translate(LIGATURES).split()), len(reader.pages)
+    return pdf_text(pdf)
 
 
 def test_session_report_prints_with_the_numbers(new_context, seeded, api_client, test_output):

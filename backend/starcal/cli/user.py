@@ -77,10 +77,20 @@ def _row(user) -> dict:
             "role": user.role, "active": bool(user.active)}
 
 
+def _report(out: dict, text: str, password: str, generated: bool, as_json: bool) -> int:
+    """Print the account (a generated password once, in both formats); exit 0."""
+    from . import emit
+
+    if generated:
+        out["password"] = password
+        text += f"\n  password (shown only now): {password}"
+    emit(out, as_json, text)
+    return 0
+
+
 def run_create(args: argparse.Namespace) -> int:
     from ..db import accounts, repo
     from ..errors import InputError
-    from . import emit
 
     accounts.check_new_credentials(args.username, None)
     password, generated = _password(args)
@@ -96,18 +106,13 @@ def run_create(args: argparse.Namespace) -> int:
             out = _row(user)
     finally:
         db.dispose()
-    text = f"created {args.role} {args.username!r} (id {out['id']})"
-    if generated:
-        out["password"] = password
-        text += f"\n  password (shown only now): {password}"
-    emit(out, args.json, text)
-    return 0
+    return _report(out, f"created {args.role} {args.username!r} (id {out['id']})", password, generated,
+                   args.json)
 
 
 def run_passwd(args: argparse.Namespace) -> int:
     from ..db import accounts, repo
     from ..errors import InputError
-    from . import emit
 
     db = _database()
     try:
@@ -121,12 +126,8 @@ def run_passwd(args: argparse.Namespace) -> int:
             out = _row(user)
     finally:
         db.dispose()
-    text = f"new password set for {args.username!r}; its earlier tokens no longer work"
-    if generated:
-        out["password"] = password
-        text += f"\n  password (shown only now): {password}"
-    emit(out, args.json, text)
-    return 0
+    return _report(out, f"new password set for {args.username!r}; its earlier tokens no longer work",
+                   password, generated, args.json)
 
 
 def run_list(args: argparse.Namespace) -> int:

@@ -12,7 +12,7 @@ from sqlalchemy.exc import IntegrityError
 from starcal.astro.catalog import read_os_bsc
 from starcal.astro.stars import default_catalog
 from starcal.db import models as m
-from starcal.db import repo
+from starcal.db import repo, sightings
 from starcal.db.security import hash_password, verify_password
 from starcal.exchange import SightingIn
 
@@ -217,4 +217,4 @@ def test_bulk_json_text_reads_back_as_given():
 
     for value in ({"a": 1.0000000000000002, "b": [1e-05, -0.0, "织女一"], "c": None},
                   {"n": 2**70, "x": 0.1}):
-        assert json.loads(repo._json_text(value)) == value
+        assert json.loads(sightings._json_text(value)) == value

@@ -1,0 +1,81 @@
+"""The audit trail: who wrote what, when, with before/after snapshots; generic audited writes.
+
+``actor`` is any object with ``user_id``, ``username`` and ``api_key_id`` attributes
+(``starcal.api.deps.Principal``) or None for the system itself. Functions never commit.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Iterable, Sequence
+from datetime import date, datetime
+from typing import Any
+
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
+from . import models as m
+from .base import utcnow
+
+
+def snapshot(obj: Any, exclude: Iterable[str] = ("password_hash", "key_hash", "content")) -> dict:
+    """The row's columns as JSON-ready values (for the audit log's before/after)."""
+    out: dict[str, Any] = {}
+    skip = set(exclude)
+    for col in obj.__table__.columns:
+        if col.key in skip:
+            continue
+        v = getattr(obj, col.key)
+        if isinstance(v, datetime | date):
+            v = v.isoformat()
+        elif isinstance(v, float) and not math.isfinite(v):
+            v = None
+        out[col.key] = v
+    return out
+
+
+def audit(db: Session, actor: Any, action: str, obj: Any, before: dict | None = None,
+          after: dict | None = None) -> m.AuditEntry:
+    """Record one write: who (user, key), what (action, table, id), when, before/after."""
+    db.flush()
+    entry = m.AuditEntry(
+        at=utcnow(),
+        user_id=getattr(actor, "user_id", None),
+        username=getattr(actor, "username", "") or "system",
+        api_key_id=getattr(actor, "api_key_id", None),
+        action=action,
+        entity=obj.__tablename__,
+        entity_id=getattr(obj, "id", None),
+        before=before,
+        after=after if after is not None else (snapshot(obj) if action != "delete" else None),
+    )
+    db.add(entry)
+    return entry
+
+
+def list_audit(db: Session, entity: str | None = None, entity_id: int | None = None,
+               limit: int = 200, offset: int = 0) -> Sequence[m.AuditEntry]:
+    q = select(m.AuditEntry).order_by(m.AuditEntry.id.desc())
+    if entity:
+        q = q.where(m.AuditEntry.entity == entity)
+    if entity_id is not None:
+        q = q.where(m.AuditEntry.entity_id == entity_id)
+    return db.scalars(q.limit(limit).offset(offset)).all()
+
+
+# --- generic create / update with audit -------------------------------------------------
+
+
+def create(db: Session, actor: Any, obj: Any) -> Any:
+    db.add(obj)
+    audit(db, actor, "create", obj)
+    return obj
+
+
+def update(db: Session, actor: Any, obj: Any, changes: dict[str, Any], action: str = "update") -> Any:
+    before = snapshot(obj)
+    for key, value in changes.items():
+        setattr(obj, key, value)
+    db.flush()
+    audit(db, actor, action, obj, before)
+    return obj

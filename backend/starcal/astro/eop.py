@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import json
 import shutil
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from datetime import UTC, datetime
 from pathlib import Path
 
@@ -85,6 +85,17 @@ class EarthOrientation:
     source: str
     sources: list[str]
     warnings: list[str] = field(default_factory=list)
+
+    def at(self, rows: np.ndarray) -> EarthOrientation:
+        """The values at the instants ``rows`` (indices, repeats allowed; one value serves all)."""
+
+        def pick(a: np.ndarray) -> np.ndarray:
+            a = np.asarray(a).reshape(-1)
+            return a[rows] if a.size > 1 else np.repeat(a, np.size(rows))
+
+        return replace(self, dut1_s=pick(self.dut1_s), xp_arcsec=pick(self.xp_arcsec),
+                       yp_arcsec=pick(self.yp_arcsec), predicted=pick(self.predicted),
+                       out_of_range=pick(self.out_of_range))
 
     def provenance(self) -> dict:
         """The report block every result carries (``eop``)."""

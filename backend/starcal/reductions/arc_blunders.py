@@ -180,9 +180,7 @@ def _identify(night, units, pairs: Pairs, ev, bad: list[int], ori: Orientation, 
     first, second = units.first[bad], units.second[bad]
     offset = ori.residual_rad[bad]
     reading, star = near(catalog, r.stars.ra_rad[first], r.stars.dec_rad[first],
-                         offset + np.radians(SEARCH_MARGIN_DEG))
-    same = catalog.hip[star] == r.stars.hip[first[reading]]
-    reading, star = reading[~same], star[~same]
+                         offset + np.radians(SEARCH_MARGIN_DEG), r.stars.hip[first])
     utc = r.utc[np.stack([first, second], axis=1)]
     cand = candidate_places(catalog, reading, star, utc, site, eop_override, eop_dir)
     if not len(cand):

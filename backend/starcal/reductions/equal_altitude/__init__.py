@@ -12,8 +12,9 @@ StarCal evaluates the same model with the full observed-place machinery:
 2. Robust start (:mod:`.robust_start`): each star is tested against the solution of the
    other stars (leave one star out); a star whose sightings' median |v| there exceeds
    k·m0' is rejected as a star (a wrong star: a neighbour sighted under the planned
-   name), and :mod:`.identify` names the catalog neighbour whose elevations at those
-   instants match the readings (one observed-places call for all candidates).
+   name), and :func:`.robust_start.name_wrong_stars` names the catalog neighbour whose
+   elevations at those instants match the readings (the candidate search of
+   :mod:`..identify`, one observed-places call for all candidates).
 3. Gauss–Newton on (φ, λ, c [, s]) per group: at a trial site the model elevation is the
    ITRS direction (plus that site's diurnal aberration) seen in the site's local frame —
    pure numpy, no further astropy call. Observation equation, readings unrefracted with
@@ -43,7 +44,7 @@ from the model azimuths. With xp = yp = 0 the solution would be referred to the 
 report states the polar-motion reduction applied (:func:`polar_motion_shift`).
 
 Modules: :mod:`.model` (geometry), :mod:`.fit` (Gauss–Newton), :mod:`.robust_start`,
-:mod:`.solver` (one group), :mod:`.identify`, :mod:`.options`, :mod:`.groups`,
+:mod:`.solver` (one group), :mod:`.options`, :mod:`.groups`,
 :mod:`.group_report`, :mod:`.point`, :mod:`.reduction` (the report).
 """
 

@@ -16,10 +16,10 @@ from ..skipping import prepare_skipping
 from .fit import MIN_STARS
 from .group_report import group_report, iso, wrap_deg
 from .groups import group_labels, ordered_unique, star_keys, validate_groups
-from .identify import Suspect, identify
 from .model import itrs_directions
 from .options import parse_options
 from .point import point_result
+from .robust_start import Suspect, name_wrong_stars
 from .solver import solve_group
 
 
@@ -50,7 +50,7 @@ def _identify_rejected_stars(solutions, labels, readings, site0, opts, ctx):
     out: dict = {g: {} for g in solutions}
     if not suspects:
         return out
-    found = identify(suspects, ctx.effective_catalog, readings.utc, readings.elevation_rad,
+    found = name_wrong_stars(suspects, ctx.effective_catalog, readings.utc, readings.elevation_rad,
                      readings.refraction_rad, site0, opts.reject_sigma, readings.eo)
     for (g, star), ident in zip(where, found, strict=True):
         out[g][star] = ident

@@ -19,12 +19,23 @@ that of the star median: one bad star among four or more good ones cannot hide.
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
+from astropy.time import Time
 
+from ...astro.catalog import Catalog
+from ...astro.eop import EarthOrientation
+from ...astro.places import Site
+from ...astro.spherical import ARCSEC_PER_RAD
 from ...errors import InputError
+from ..identify import describe, near, places_at
 from .fit import GroupData, gauss_newton, gauss_newton_many
+from .model import itrs_directions, model_altaz
+
+#: candidates for the star sighted instead: the catalog stars this close to the planned star
+IDENTIFY_RADIUS_DEG = 6.0
 
 
 @dataclass(frozen=True)
@@ -95,3 +106,63 @@ def reject_wrong_stars(
         used = used & (data.star_key != star)
         x_start = x[best]
     return used, rejections, x_start
+
+
+@dataclass(frozen=True)
+class Suspect:
+    """A rejected star: its sightings (rows of the readings) and its group's solution."""
+
+    rows: np.ndarray
+    ra_rad: float  # the planned star's catalog place
+    dec_rad: float
+    hip: int
+    solution: np.ndarray  # (φ, λ, c [, s]) rad
+    height_m: float
+    scale_rad: float  # the group's m0
+
+
+def name_wrong_stars(
+    suspects: list[Suspect],
+    catalog: Catalog,
+    utc: Time,
+    elevation_rad: np.ndarray,
+    refraction_rad: np.ndarray,
+    site0: Site,
+    k_sigma: float,
+    eo: EarthOrientation,
+) -> list[dict | None]:
+    """``identified_as`` {hip, name, residual_arcsec} (or None) of each suspect; ``eo`` is the
+    Earth orientation of the readings' instants (the same values are used at those instants)."""
+    if not suspects:
+        return []
+    owner_of, star_of = near(catalog, [s.ra_rad for s in suspects], [s.dec_rad for s in suspects],
+                             math.radians(IDENTIFY_RADIUS_DEG), [s.hip for s in suspects])
+    cand = [star_of[owner_of == k] for k in range(len(suspects))]
+    star_idx = np.concatenate([np.repeat(c, s.rows.size) for s, c in zip(suspects, cand, strict=True)])
+    time_idx = np.concatenate([np.tile(s.rows, c.size) for s, c in zip(suspects, cand, strict=True)])
+    owner = np.concatenate([np.full(c.size * s.rows.size, k)
+                            for k, (s, c) in enumerate(zip(suspects, cand, strict=True))])
+    cand_no = np.concatenate([np.repeat(np.arange(c.size), s.rows.size)
+                              for s, c in zip(suspects, cand, strict=True)])
+    if star_idx.size == 0:
+        return [None] * len(suspects)
+    az, el = places_at(catalog, star_idx, utc[time_idx], site0, eo=eo.at(time_idx))
+    directions = itrs_directions(az, el, site0)
+    out: list[dict | None] = []
+    for k, (s, c) in enumerate(zip(suspects, cand, strict=True)):
+        sel = owner == k
+        if not sel.any():
+            out.append(None)
+            continue
+        x = s.solution
+        _az, h = model_altaz(directions[sel], x[0], x[1], s.height_m)
+        rows = time_idx[sel]
+        v = elevation_rad[rows] - h - x[2] - (x[3] * refraction_rad[rows] if x.size > 3 else 0.0)
+        rms = np.sqrt(np.bincount(cand_no[sel], weights=v * v) / np.bincount(cand_no[sel]))
+        best = int(np.argmin(rms))
+        if rms[best] > k_sigma * s.scale_rad:
+            out.append(None)
+            continue
+        out.append({**describe(catalog, int(c[best])),
+                    "residual_arcsec": round(float(rms[best]) * ARCSEC_PER_RAD, 3)})
+    return out

@@ -125,10 +125,3 @@ def adjacent_changes(series: Sequence[tuple[datetime, float]], limit_s: float,
     """Changes between each pair of adjacent calibrations of a (time, dλ) series sorted by time."""
     pts = sorted(series, key=lambda p: p[0])
     return [change(a[1], b[1], a[0], b[0], limit_s, max_months) for a, b in zip(pts, pts[1:], strict=False)]
-
-
-def difference_limit_s(n_groups: int, m_group_s: float, k: float) -> float:
-    """Limit of the difference of two point results: k · sqrt((n+1)/n) · m (seed eq. 6–8)."""
-    if n_groups < 1:
-        raise ValueError("n_groups must be at least 1")
-    return k * math.sqrt((n_groups + 1) / n_groups) * m_group_s

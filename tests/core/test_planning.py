@@ -9,11 +9,10 @@ from astropy.time import Time, TimeDelta
 from starcal.astro import Site
 from starcal.astro.catalog import MAS_TO_RAD
 from starcal.astro.eop import earth_orientation
-from starcal.astro.spherical import ARCSEC_PER_RAD
+from starcal.astro.spherical import ARCSEC_PER_RAD, EARTH_ROTATION_RAD_S
 from starcal.astro.stars import star_by_hip
 from starcal.errors import InputError
 from starcal.planning import (
-    OMEGA_RAD_S,
     ArcPlanOptions,
     EqualAltitudePlanOptions,
     plan_arc_length,
@@ -77,7 +76,7 @@ def test_equal_altitude_balance_window_and_spacing(ea_plan):
     assert np.all((offsets >= 0) & (offsets <= 3600))
     assert np.all(np.diff(offsets) >= 150.0 - 0.1)
     # a star crossing tangentially near culmination would be useless: rates stay substantial
-    max_rate = np.degrees(OMEGA_RAD_S * np.cos(np.radians(SITE.latitude_deg))) * 60
+    max_rate = np.degrees(EARTH_ROTATION_RAD_S * np.cos(np.radians(SITE.latitude_deg))) * 60
     assert all(abs(s["elevation_rate_deg_min"]) >= 0.3 * max_rate for s in stars)
 
 
@@ -88,7 +87,7 @@ def test_untimed_tolerance_matches_the_linear_closed_form():
     ra0, ra = 0.7, 0.7 + np.pi / 2
     tol = untimed_tolerance_s(ra0, dec0, np.full(3, ra), dec, 1.0)
     d = np.arccos(np.sin(dec0) * np.sin(dec))  # cos ΔRA = 0
-    rate_arcsec_s = OMEGA_RAD_S * np.cos(dec0) * np.cos(dec) / np.sin(d) * ARCSEC_PER_RAD
+    rate_arcsec_s = EARTH_ROTATION_RAD_S * np.cos(dec0) * np.cos(dec) / np.sin(d) * ARCSEC_PER_RAD
     assert np.all(np.abs(tol - 1.0 / rate_arcsec_s) <= 1.0)  # 1 s grid
     assert np.all(tol < 15)  # the paper's 5 min 24 s is far too long here
 
@@ -102,7 +101,7 @@ def test_untimed_tolerance_is_the_first_instant_over_the_limit():
     tol = untimed_tolerance_s(0.0, dec0, ra, dec, 1.0)
 
     def arc(dt):
-        c = np.sin(dec0) * np.sin(dec) + np.cos(dec0) * np.cos(dec) * np.cos(ra - OMEGA_RAD_S * dt)
+        c = np.sin(dec0) * np.sin(dec) + np.cos(dec0) * np.cos(dec) * np.cos(ra - EARTH_ROTATION_RAD_S * dt)
         return np.arccos(np.clip(c, -1, 1)) * ARCSEC_PER_RAD
 
     d0 = arc(0.0)

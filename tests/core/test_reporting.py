@@ -59,8 +59,3 @@ def test_change_band_and_interval():
     chs = reporting.adjacent_changes([(b, 0.1), (a, 0.05), (datetime(2026, 1, 1), 0.2)], 0.08, 12)
     assert [round(c.change_s, 3) for c in chs] == [0.05, 0.1]
     assert [c.passed for c in chs] == [True, False]
-
-
-def test_difference_limit_reproduces_seed_eq_7_8():
-    assert reporting.difference_limit_s(7, 0.04, 2) == pytest.approx(0.0855, abs=5e-4)
-    assert reporting.difference_limit_s(7, 0.04, 3) == pytest.approx(0.128, abs=5e-4)

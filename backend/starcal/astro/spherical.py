@@ -34,11 +34,6 @@ def wrap_pi(angle_rad):
     return np.pi - np.mod(np.pi - np.asarray(angle_rad), TWO_PI)
 
 
-def wrap_2pi(angle_rad):
-    """Wrap to [0, 2π)."""
-    return np.mod(np.asarray(angle_rad), TWO_PI)
-
-
 def unit_vector(lon_rad, lat_rad):
     """Direction cosines (…, 3)."""
     cl = np.cos(lat_rad)

@@ -7,7 +7,8 @@ time grid, never a loop over stars):
   elevation band for the whole window, spread in azimuth, each with its *untimed* (classic
   mode) tolerance against Polaris: the largest |Δt| between the Polaris and the star
   sighting for which the sky rotation changes the arc by less than 1" (and 0.5"), from
-  cos d(Δt) = sin δ0 sin δ1 + cos δ0 cos δ1 cos(α1 − α0 − ω Δt) on apparent places of date.
+  cos d(Δt) = sin δ0 sin δ1 + cos δ0 cos δ1 cos(α1 − α0 − ω Δt) on apparent places of date
+  (ω: :data:`~starcal.astro.spherical.EARTH_ROTATION_RAD_S`).
   Optionally only stars more than 90° from Polaris (the paper's preference).
 * :func:`plan_equal_altitude` — the multi-star equal-altitude method (docs/design.md §1d): 12–16
   stars that cross a chosen altitude (as read, refracted) within the hour, balanced over
@@ -34,7 +35,7 @@ from .arc_length import (
     plan_arc_length,
     untimed_tolerance_s,
 )
-from .common import OMEGA_RAD_S, POLARIS_HIP
+from .common import POLARIS_HIP
 from .ephemeris import EPHEMERIS_DECIMALS, EPHEMERIS_MARGIN_S, EPHEMERIS_STEP_S, arc_ephemeris
 from .equal_altitude import QUADRANTS, EqualAltitudePlanOptions, plan_equal_altitude
 
@@ -43,7 +44,6 @@ __all__ = [
     "EPHEMERIS_MARGIN_S",
     "EPHEMERIS_STEP_S",
     "MAX_TOLERANCE_S",
-    "OMEGA_RAD_S",
     "PAPER_TOLERANCE_05AS_S",
     "PAPER_TOLERANCE_1AS_S",
     "POLARIS_HIP",

@@ -16,11 +16,10 @@ from astropy.time import Time, TimeDelta
 
 from ..astro.catalog import Catalog
 from ..astro.places import Site, apparent_places
-from ..astro.spherical import ARCSEC_PER_RAD, arc_rad
+from ..astro.spherical import ARCSEC_PER_RAD, EARTH_ROTATION_RAD_S, arc_rad
 from ..astro.stars import default_catalog
 from ..errors import InputError, Problem
 from .common import (
-    OMEGA_RAD_S,
     POLARIS_HIP,
     bright,
     check_site,
@@ -70,7 +69,7 @@ def untimed_tolerance_s(
     limit = limit_arcsec / ARCSEC_PER_RAD
     out = np.full(ra.shape[0], float(max_s))
     for sign in (1.0, -1.0):  # two array passes (star after / before Polaris), not a star loop
-        d = arc_rad(ra0_rad + sign * OMEGA_RAD_S * dt, dec0_rad, ra, dec)
+        d = arc_rad(ra0_rad + sign * EARTH_ROTATION_RAD_S * dt, dec0_rad, ra, dec)
         over = np.abs(d - d0) > limit
         first = np.where(over.any(axis=1), over.argmax(axis=1).astype(float), float(max_s))
         out = np.minimum(out, first)  # argmax index k is Δt = k + 1 s: last good Δt is k

@@ -12,12 +12,9 @@ from ..astro.catalog import Catalog
 from ..astro.eop import EarthOrientation
 from ..astro.names import names_table
 from ..astro.places import Site, observed_places
-from ..astro.spherical import EARTH_ROTATION_RAD_S
 from ..errors import Problem
 
 POLARIS_HIP = 11767
-#: ω: the Earth's rotation relative to the stars, rad per UT1 second (docs/design.md §1a)
-OMEGA_RAD_S = EARTH_ROTATION_RAD_S
 
 _UNIX_EPOCH = datetime(1970, 1, 1)
 

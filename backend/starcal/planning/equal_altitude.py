@@ -11,9 +11,10 @@ from astropy.time import Time, TimeDelta
 from ..astro.catalog import Catalog
 from ..astro.places import Site, observed_places
 from ..astro.refraction import Meteo, refract_rad, standard_atmosphere
+from ..astro.spherical import EARTH_ROTATION_RAD_S
 from ..astro.stars import default_catalog
 from ..errors import InputError, Problem
-from .common import OMEGA_RAD_S, bright, check_site, chinese_name, grid, iso, site_dict, stars_by_grid
+from .common import bright, check_site, chinese_name, grid, iso, site_dict, stars_by_grid
 
 QUADRANTS = ("NE", "SE", "SW", "NW")
 
@@ -82,7 +83,7 @@ def plan_equal_altitude(
         op = observed_places(stars, start + TimeDelta(t_s, format="sec"), site, eop_dir=eop_dir)
         t_s = t_s + (h_true - op.elevation_unrefracted_rad) / rate
     op = observed_places(stars, start + TimeDelta(t_s, format="sec"), site, eop_dir=eop_dir)
-    max_rate = OMEGA_RAD_S * np.cos(phi)
+    max_rate = EARTH_ROTATION_RAD_S * np.cos(phi)
     ok = (t_s >= 0.0) & (t_s <= o.window_s) & (np.abs(rate) >= o.min_rate_fraction * max_rate)
     az_deg = np.degrees(op.azimuth_rad) % 360.0
     quad = np.floor(az_deg / 90.0).astype(int) % 4

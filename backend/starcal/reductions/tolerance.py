@@ -22,7 +22,8 @@ import numpy as np
 
 from ..astro.spherical import ARCSEC_PER_RAD, EARTH_ROTATION_RAD_S, TWO_PI
 
-#: ω of the arc formulas: the Earth's rotation relative to the stars, rad per UT1 second.
+#: ω of the arc formulas: another name of :data:`~starcal.astro.spherical.EARTH_ROTATION_RAD_S`
+#: (the one definition), kept while reductions/arc_length.py imports it under this name.
 OMEGA_RAD_S = EARTH_ROTATION_RAD_S
 #: The paper's fixed rule, seconds of time (for reference only).
 PAPER_RULE_S = {"tolerance_1as_s": 5 * 60 + 24.0, "tolerance_05as_s": 3 * 60 + 49.0}

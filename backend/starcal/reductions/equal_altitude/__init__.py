@@ -52,7 +52,6 @@ from __future__ import annotations
 
 from .fit import MIN_STARS, GroupData, gauss_newton
 from .model import (
-    EARTH_ROTATION_RAD_S,
     SECONDS_OF_TIME_PER_RAD,
     SPEED_OF_LIGHT_M_S,
     diurnal_aberration_beta,
@@ -67,7 +66,6 @@ from .robust_start import StarRejection, reject_wrong_stars
 from .solver import GroupSolution, solve_group
 
 __all__ = [
-    "EARTH_ROTATION_RAD_S",
     "MIN_STARS",
     "OPTIONS",
     "SECONDS_OF_TIME_PER_RAD",

@@ -18,9 +18,10 @@ serve: $(STAMP)  ## set up, then run StarCal on SQLite at http://127.0.0.1:8000
 test: lint  ## set up, lint, then run the whole test suite
 	$(BIN)/python -m pytest -n 2 --dist loadfile $(PYTEST_ARGS)
 
-lint: $(STAMP)  ## ruff, and the import contracts of pyproject.toml (import-linter)
+lint: $(STAMP)  ## ruff, the import contracts (import-linter) and the types (mypy) of pyproject.toml
 	$(BIN)/ruff check backend tests bench migrations scripts setup.py
 	$(BIN)/lint-imports
+	$(BIN)/mypy
 
 bench: $(STAMP)
 	for b in bench/*.py; do $(BIN)/python $$b || exit 1; done

@@ -54,9 +54,8 @@ def loads(text: str | bytes, parse_constant: Callable[[str], Any] | None = None)
     """``json.loads`` that refuses duplicate keys and over-long integers (InputError, 422).
 
     ``json.JSONDecodeError`` (and whatever ``parse_constant`` raises) pass through."""
-    kwargs = {"parse_constant": parse_constant} if parse_constant else {}
     try:
-        return json.loads(text, object_pairs_hook=_pairs, parse_int=_int, **kwargs)
+        return json.loads(text, object_pairs_hook=_pairs, parse_int=_int, parse_constant=parse_constant)
     except _Duplicate as exc:
         key = exc.args[0]
         raise InputError(f"the key {key!r} is given twice in one JSON object: send each field "

@@ -44,11 +44,12 @@ class Catalog:
     rv_kms: np.ndarray
     mag: np.ndarray
     epoch_jd_tt: np.ndarray
-    label: np.ndarray = field(default=None)  # per-star display name (object array)
+    #: per-star display name (object array); not given: "HIP n" ("" for a star without a number)
+    label: np.ndarray = field(default_factory=lambda: np.empty(0, dtype=object))
     description: str = ""
 
     def __post_init__(self) -> None:
-        if self.label is None:
+        if self.label.size == 0 and self.hip.size:
             self.label = np.array([f"HIP {h}" if h else "" for h in self.hip], dtype=object)
 
     def __len__(self) -> int:
@@ -186,16 +187,11 @@ def read_os_bsc(text: str, name: str = "os-bsc") -> tuple[Catalog, list[dict]]:
         cols["rv_kms"].append(_nan0(values["rv_kms"]))
         cols["mag"].append(values["vmag"])
         cols["epoch_jd_tt"].append(HIPPARCOS_EPOCH_JD_TT)
-        entry = {
-            "hip": hip,
-            "proper_name": _os_bsc_field(line, "proper_name"),
-            "bayer": _os_bsc_field(line, "bayer"),
-            "flamsteed": _os_bsc_field(line, "flamsteed"),
-            "constellation": _os_bsc_field(line, "constellation"),
-        }
-        labels.append(entry["proper_name"] or entry["bayer"] or f"HIP {hip}")
-        if entry["proper_name"] or entry["bayer"] or entry["flamsteed"]:
-            names.append(entry)
+        proper, bayer, flamsteed = (_os_bsc_field(line, f) for f in ("proper_name", "bayer", "flamsteed"))
+        labels.append(proper or bayer or f"HIP {hip}")
+        if proper or bayer or flamsteed:
+            names.append({"hip": hip, "proper_name": proper, "bayer": bayer, "flamsteed": flamsteed,
+                          "constellation": _os_bsc_field(line, "constellation")})
     if problems:
         raise InputError.collect(problems)
     if not cols["hip"]:

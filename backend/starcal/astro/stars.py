@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 from functools import lru_cache
+from typing import Any
 
 import numpy as np
 
@@ -89,7 +90,7 @@ def _concat(rows: list[Catalog]) -> Catalog:
     from dataclasses import fields, replace
 
     first = rows[0]
-    arrays = {
+    arrays: dict[str, Any] = {
         f.name: np.concatenate([getattr(r, f.name) for r in rows])
         for f in fields(first)
         if isinstance(getattr(first, f.name), np.ndarray)

@@ -18,6 +18,7 @@ import importlib
 import json
 import os
 import sys
+from typing import NoReturn
 
 from .. import __version__
 from ..errors import InputError
@@ -28,7 +29,7 @@ COMMANDS = ("serve", "observe", "eop", "catalog", "reduce", "pointing", "persona
 
 
 class _Parser(argparse.ArgumentParser):
-    def error(self, message: str) -> None:  # argparse's default exit is 2 as well
+    def error(self, message: str) -> NoReturn:  # argparse's default exit is 2 as well
         self.print_usage(sys.stderr)
         self.exit(2, f"starcal: error: {message}\n")
 

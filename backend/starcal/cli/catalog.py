@@ -23,6 +23,8 @@ def register(sub) -> None:
 
 
 def run_find(args: argparse.Namespace) -> int:
+    from typing import Any
+
     import numpy as np
 
     from ..astro.names import names_table, resolve_hip
@@ -33,7 +35,7 @@ def run_find(args: argparse.Namespace) -> int:
     hip = resolve_hip(args.name, "name")
     star = star_by_hip(hip)
     entry = names_table().get(hip)
-    out = {
+    out: dict[str, Any] = {
         "hip": hip,
         "names": entry.aliases() if entry else [],
         "in_catalog": star is not None,

@@ -73,6 +73,16 @@ def _store():
 _CLI = SimpleNamespace(user_id=None, username="cli", api_key_id=None)
 
 
+def _install_active(database, eop_dir: Path) -> None:
+    """Install the upload in use as the user table of ``eop_dir`` (the offline commands read it)."""
+    from ..db import eop_store
+
+    with database.session() as s:
+        row = eop_store.active_upload(s)
+        if row is not None:  # None: no upload in use, the bundled table serves
+            eop_store.install(row, eop_dir)
+
+
 def _report(row) -> dict:
     return {"id": row.id, "filename": row.filename, "sha256": row.sha256,
             "description": row.description, "activated_at": row.activated_at.isoformat()}
@@ -96,8 +106,7 @@ def run_load(args: argparse.Namespace) -> int:
             row = eop_store.receive(s, _CLI, args.file.name, content, field="FILE")
             s.flush()
             out = _report(row)
-        with database.session() as s:
-            eop_store.install(eop_store.active_upload(s), settings.eop_dir)
+        _install_active(database, settings.eop_dir)
     finally:
         database.dispose()
     emit(out, args.json, f"stored {args.file} as upload {out['id']} (sha256 {out['sha256']}), now in "
@@ -121,8 +130,7 @@ def run_activate(args: argparse.Namespace) -> int:
             eop_store.activate(s, _CLI, row)
             s.flush()
             out = _report(row)
-        with database.session() as s:
-            eop_store.install(eop_store.active_upload(s), settings.eop_dir)
+        _install_active(database, settings.eop_dir)
     finally:
         database.dispose()
     emit(out, args.json, f"upload {out['id']} ({out['filename']}, sha256 {out['sha256']}) is in use")

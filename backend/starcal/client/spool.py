@@ -168,7 +168,7 @@ class Spool:
         out = DrainResult()
         while True:
             sid, rows = self._next_batch(batch)
-            if not rows:
+            if sid is None:  # nothing pending
                 break
             try:
                 stored = client.post_sightings(sid, [json.loads(b) for _, b in rows])

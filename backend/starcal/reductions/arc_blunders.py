@@ -30,7 +30,7 @@ import numpy as np
 
 from ..astro.spherical import ARCSEC_PER_RAD, arc_rad, unit_vector
 from .arc_pointing import design_matrix
-from .faces import mean_direction
+from .faces import Units, mean_direction
 from .identify import candidate_places, describe, near
 from .orientation import Orientation, angle_rad, orient
 from .outliers import RobustFit, reject_iteratively
@@ -64,11 +64,11 @@ def subset(pairs: Pairs, mask: np.ndarray) -> Pairs:
                  [pairs.kind[i] for i in idx])
 
 
-def _uses(pairs: Pairs, unit: int) -> np.ndarray:
-    """Pairs whose arc depends on ``unit`` (as the star or as a Polaris end with weight > 0)."""
-    unit = np.asarray(unit)[..., None]  # one unit → (pairs,); M units → (M, pairs)
-    return ((pairs.star == unit) | ((pairs.ref_before == unit) & (pairs.weight < 1.0))
-            | ((pairs.ref_after == unit) & (pairs.weight > 0.0)))
+def _uses(pairs: Pairs, units: int | np.ndarray) -> np.ndarray:
+    """Pairs whose arc depends on ``units`` (as the star or as a Polaris end with weight > 0)."""
+    u = np.asarray(units)[..., None]  # one unit → (pairs,); M units → (M, pairs)
+    return ((pairs.star == u) | ((pairs.ref_before == u) & (pairs.weight < 1.0))
+            | ((pairs.ref_after == u) & (pairs.weight > 0.0)))
 
 
 def rule_text(k: float) -> str:
@@ -80,7 +80,7 @@ def rule_text(k: float) -> str:
             "is the wrong sighting")
 
 
-def screen(night, units, pairs: Pairs, ev: dict, mode: str, k: float, factors: dict, catalog,
+def screen(night, units: Units, pairs: Pairs, ev: dict, mode: str, k: float, factors: dict, catalog,
            site, eop_override, eop_dir) -> Screening:
     """The two tests of the module docstring; ``k`` ≤ 0 switches both off."""
     n = len(pairs)
@@ -172,10 +172,10 @@ def _reason(target, is_ref, why, u, ori, rows, fit, k, ident, mode, star_indices
     return head + tail
 
 
-def _identify(night, units, pairs: Pairs, ev, bad: list[int], ori: Orientation, fit: RobustFit, tol,
-              catalog, site, eop_override, eop_dir) -> dict[int, dict]:
+def _identify(night, units: Units, pairs: Pairs, ev, bad_units: list[int], ori: Orientation, fit: RobustFit,
+              tol, catalog, site, eop_override, eop_dir) -> dict[int, dict]:
     """unit → identified_as (the candidate that explains every pair of the unit), vectorized."""
-    bad = np.array(sorted(set(bad)), dtype=int)
+    bad = np.array(sorted(set(bad_units)), dtype=int)
     r = night.r
     first, second = units.first[bad], units.second[bad]
     offset = ori.residual_rad[bad]
@@ -196,7 +196,8 @@ def _identify(night, units, pairs: Pairs, ev, bad: list[int], ori: Orientation, 
     u = bad[cand.reading[row]]
     b, a, w, s = pairs.ref_before[j], pairs.ref_after[j], pairs.weight[j], pairs.star[j]
 
-    def end(x):  # the theory direction of unit x, the candidate's in place of the suspect unit
+    def end(x: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """The theory direction of units ``x``, the candidate's in place of the suspect unit."""
         mine = x == u
         return np.where(mine, c_az[row], th_az[x]), np.where(mine, c_el[row], th_el[x])
 

@@ -288,19 +288,22 @@ def _face_sign(face: str | None) -> float:
     return float(np.mean([FACE_SIGN.get(p, 1.0) for p in parts]))
 
 
-def fit_pairs(pairs: Sequence[Mapping], terms: Iterable[str], **kwargs) -> ArcPointingFit:
+def fit_pairs(pairs: Sequence[Mapping], terms: Iterable[str], *, clip_sigma: float = 3.0,
+              correlation_limit: float = 0.95) -> ArcPointingFit:
     """:func:`fit_arc_terms` on the ``pairs`` of an arc-length report (its unit-named fields
     ``polaris_azimuth_deg`` … ``star_elevation_deg``, ``d_minus_k_arcsec``, ``face``,
     ``polaris_face``). Refraction's slope is not in the report: rates are taken as 1."""
     if not pairs:
         raise InputError("no pairs to fit", "pairs")
     try:
-        cols = np.radians([[p["polaris_azimuth_deg"], p["polaris_elevation_deg"], p["star_azimuth_deg"],
-                            p["star_elevation_deg"]] for p in pairs]).T
+        p_az, p_el, s_az, s_el = np.radians([
+            [p["polaris_azimuth_deg"], p["polaris_elevation_deg"], p["star_azimuth_deg"],
+             p["star_elevation_deg"]] for p in pairs]).T
     except KeyError as exc:
         raise InputError(f"the pairs lack {exc.args[0]}: use an arc-length report of this version",
                          "pairs") from None
     y = [p["d_minus_k_arcsec"] for p in pairs]
-    return fit_arc_terms(*cols, y, terms,
+    return fit_arc_terms(p_az, p_el, s_az, s_el, y, terms,
                          polaris_face=np.array([_face_sign(p.get("polaris_face")) for p in pairs]),
-                         star_face=np.array([_face_sign(p.get("face")) for p in pairs]), **kwargs)
+                         star_face=np.array([_face_sign(p.get("face")) for p in pairs]),
+                         clip_sigma=clip_sigma, correlation_limit=correlation_limit)

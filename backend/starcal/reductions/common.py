@@ -65,6 +65,12 @@ class Readings:
     low_elevation: list[dict] = field(default_factory=list)
     meteo_notes: list[str] = field(default_factory=list)
 
+    def timed(self) -> tuple[Time, eop_mod.EarthOrientation]:
+        """(utc, eo) of readings that have instants (every one, when prepared with ``need_utc``)."""
+        if self.utc is None or self.eo is None:
+            raise ValueError("these readings have no instants: prepare them with need_utc=True")
+        return self.utc, self.eo
+
 
 def eop_override(doc: Document) -> eop_mod.EopOverride | None:
     if doc.eop is None:
@@ -138,6 +144,7 @@ def prepare(
     el_read = np.radians([s.elevation_deg for s in rows])  # as read: refused before any correction
     problems = low_elevation.refused(model, limits, [f"sightings[{i}]" for i in index], el_read, meteo)
     targets = [s.target for s in rows]
+    stars: Catalog | None = None
     try:
         stars = resolve_targets(targets, ctx.catalog, field="sightings[{i}].target")
     except InputError as exc:
@@ -147,8 +154,7 @@ def prepare(
                 k = int(p.field[len("sightings["):p.field.index("]")])
                 p.field = f"sightings[{int(index[k])}]" + p.field[p.field.index("]") + 1:]
         problems.extend(exc.problems)
-        stars = None
-    if problems:
+    if problems or stars is None:  # an unresolved target is a problem
         raise InputError.collect(problems)
     az_deg, el_deg, miss = corrected_readings_deg(doc, rows, index)  # the tracker's miss distance
     el_obs = np.radians(el_deg)

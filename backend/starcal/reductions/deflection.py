@@ -46,11 +46,11 @@ class SiteCoordinates:
 
     @property
     def geodetic(self) -> bool:
-        return self.xi_arcsec is not None
+        return self.xi_arcsec is not None and self.eta_arcsec is not None
 
     def astronomical(self, latitude_deg: float, longitude_deg: float) -> tuple[float, float]:
         """Astronomical (Φ, Λ) [deg] of a coordinate pair of this site."""
-        if not self.geodetic:
+        if self.xi_arcsec is None or self.eta_arcsec is None:
             return latitude_deg, longitude_deg
         return astronomical_from_geodetic(latitude_deg, longitude_deg, self.xi_arcsec, self.eta_arcsec)
 

@@ -55,7 +55,8 @@ def near(catalog: Catalog, ra_rad, dec_rad, radius_rad, hip=None) -> tuple[np.nd
     if hip is not None:
         hip = np.broadcast_to(np.atleast_1d(hip), (ra.shape[0],))[:, None]
         keep &= (hip == 0) | (catalog.hip[None, :] != hip)
-    return np.nonzero(keep)
+    reading, star = np.nonzero(keep)
+    return reading, star
 
 
 def places_at(catalog: Catalog, star: np.ndarray, utc: Time, site: Site,
@@ -90,5 +91,4 @@ def candidate_places(catalog: Catalog, reading: np.ndarray, star: np.ndarray, ut
 def describe(catalog: Catalog, star: int) -> dict:
     """{hip, name} of a catalog row (name: the crew's name for it, else its catalog label)."""
     hip = int(catalog.hip[star])
-    label = catalog.label[star] if catalog.label is not None else ""
-    return {"hip": hip or None, "name": display_name(hip) if hip else str(label)}
+    return {"hip": hip or None, "name": display_name(hip) if hip else str(catalog.label[star])}

@@ -13,30 +13,34 @@ import numpy as np
 
 from ..astro.miss_distance import ARCSEC_PER_RAD, camera_to_horizontal, star_direction
 from ..errors import InputError, Problem
-from ..exchange import Document, SightingIn
+from ..exchange import CameraIn, Document, SightingIn
 
 
-def _offsets_arcsec(doc: Document, rows: list[SightingIn], index: np.ndarray,
-                    has: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
-    """Camera-frame offsets (arcsec) of the rows with a miss distance; InputError naming fields."""
-    cam = doc.camera
-    problems: list[Problem] = []
-    if cam is None:
+def _camera(doc: Document, index: np.ndarray, has: np.ndarray) -> CameraIn:
+    """The document's camera block, which readings with a miss distance need."""
+    if doc.camera is None:
         first = int(index[np.flatnonzero(has)[0]])
         raise InputError(f"sightings[{first}] and {int(has.sum()) - 1} others carry a miss distance: give "
                          "the instrument's camera block (camera.rotation_deg, and "
                          "camera.plate_scale_arcsec_per_px for pixels)", "camera")
+    return doc.camera
+
+
+def _offsets_arcsec(cam: CameraIn, rows: list[SightingIn], index: np.ndarray,
+                    has: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+    """Camera-frame offsets (arcsec) of the rows with a miss distance; InputError naming fields."""
+    problems: list[Problem] = []
     x = np.zeros(len(rows))
     y = np.zeros(len(rows))
     for k, (i, s) in enumerate(zip(index, rows, strict=True)):
-        if s.miss_x_px is not None:
+        if s.miss_x_px is not None and s.miss_y_px is not None:  # given together (exchange)
             if cam.plate_scale_arcsec_per_px is None:
                 problems.append(Problem(f"sightings[{i}].miss_x_px", "a miss distance in pixels needs "
                                         "camera.plate_scale_arcsec_per_px (or give miss_x_arcsec)"))
                 continue
             x[k], y[k], unit = (s.miss_x_px * cam.plate_scale_arcsec_per_px,
                                 s.miss_y_px * cam.plate_scale_arcsec_per_px, "px")
-        elif s.miss_x_arcsec is not None:
+        elif s.miss_x_arcsec is not None and s.miss_y_arcsec is not None:
             x[k], y[k], unit = s.miss_x_arcsec, s.miss_y_arcsec, "arcsec"
         else:
             continue
@@ -61,10 +65,11 @@ def corrected_readings_deg(doc: Document, rows: list[SightingIn],
     has = np.array([s.miss_x_arcsec is not None or s.miss_x_px is not None for s in rows], dtype=bool)
     if not has.any():
         return az, el, None
-    x_as, y_as = _offsets_arcsec(doc, rows, index, has)
+    cam = _camera(doc, index, has)
+    x_as, y_as = _offsets_arcsec(cam, rows, index, has)
     face_r = np.array([s.face == "R" for s in rows], dtype=bool)[has]
     xi, eta = camera_to_horizontal(x_as / ARCSEC_PER_RAD, y_as / ARCSEC_PER_RAD,
-                                   np.radians(doc.camera.rotation_deg), face_r)
+                                   np.radians(cam.rotation_deg), face_r)
     # face right reads about A + 180° on the circle: offset the boresight it points at
     bore_az = np.radians(az[has]) - np.where(face_r, np.pi, 0.0)
     star_az, star_el = star_direction(bore_az, np.radians(el[has]), xi, eta)
@@ -76,8 +81,8 @@ def corrected_readings_deg(doc: Document, rows: list[SightingIn],
     block = {
         "applied": int(has.sum()),
         "sightings": [int(i) for i in index[has]],
-        "camera_rotation_deg": doc.camera.rotation_deg,
-        "plate_scale_arcsec_per_px": doc.camera.plate_scale_arcsec_per_px,
+        "camera_rotation_deg": cam.rotation_deg,
+        "plate_scale_arcsec_per_px": cam.plate_scale_arcsec_per_px,
         "largest_offset_arcsec": float(np.hypot(x_as, y_as).max()),
         "method": "the encoder direction offset on the sphere by the camera's miss distance (inverse "
                   "gnomonic projection at the boresight, ERFA tpsts; face right: the image turned by "

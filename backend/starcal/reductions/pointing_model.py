@@ -171,7 +171,7 @@ class PointingData:
     observed_elevation_rad: np.ndarray
     raw_azimuth_rad: np.ndarray
     raw_elevation_rad: np.ndarray
-    labels: list[str] | None = None
+    labels: list[str] = field(default_factory=list)  # default: "point i"
 
     def __post_init__(self) -> None:
         arrs = [np.atleast_1d(np.asarray(a, dtype=float)) for a in (
@@ -182,7 +182,7 @@ class PointingData:
                              "points")
         (self.observed_azimuth_rad, self.observed_elevation_rad, self.raw_azimuth_rad,
          self.raw_elevation_rad) = arrs
-        if self.labels is None:
+        if not self.labels:
             self.labels = [f"point {i}" for i in range(arrs[0].size)]
 
     @property
@@ -373,12 +373,12 @@ def fit(
     """
     names = check_terms(terms)
     held: dict[str, float] = {}
-    for k, v in (fixed or {}).items():
-        (key,) = check_terms([k])
+    for given, v in (fixed or {}).items():
+        (key,) = check_terms([given])
         if key in names:
-            raise InputError(f"{key} is both fitted and fixed: list it in one place only", f"fixed.{k}")
+            raise InputError(f"{key} is both fitted and fixed: list it in one place only", f"fixed.{given}")
         if isinstance(v, bool) or not isinstance(v, int | float) or not np.isfinite(v):
-            raise InputError("a fixed term needs a finite value in arcseconds", f"fixed.{k}")
+            raise InputError("a fixed term needs a finite value in arcseconds", f"fixed.{given}")
         held[key] = float(v)
     if held:
         check_terms([*names, *held])  # TF with HECE is singular even when one of them is fixed

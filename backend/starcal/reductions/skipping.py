@@ -14,18 +14,20 @@ from ..exchange import Document
 from .common import Readings, ReductionContext, prepare
 
 
-def _sighting_of(field: str | None) -> int | None:
+def _sighting_of(field: str | None) -> tuple[int, str] | None:
+    """(k, the rest of the field) of a field ``sightings[k]...``; None for any other field."""
     if not field or not field.startswith("sightings[") or "]" not in field:
         return None
-    return int(field[len("sightings["):field.index("]")])
+    end = field.index("]")
+    return int(field[len("sightings["):end]), field[end + 1:]
 
 
 def renumber(exc: InputError, doc: Document) -> InputError:
     """Problems named by the position in the submitted document (after a lenient parse)."""
     for p in exc.problems:
-        k = _sighting_of(p.field)
-        if k is not None:
-            p.field = f"sightings[{doc.source_index(k)}]" + p.field[p.field.index("]") + 1:]
+        hit = _sighting_of(p.field)
+        if hit is not None:
+            p.field = f"sightings[{doc.source_index(hit[0])}]{hit[1]}"
     return exc
 
 
@@ -37,19 +39,19 @@ def prepare_skipping(
     try:
         return doc, prepare(doc, ctx, need_utc=need_utc), skipped
     except InputError as exc:
-        bad = {_sighting_of(p.field) for p in exc.problems}
-        if not doc.options.get("skip_bad_sightings") or None in bad:
+        hits = [(_sighting_of(p.field), p.message) for p in exc.problems]
+        if not doc.options.get("skip_bad_sightings") or any(hit is None for hit, _ in hits):
             raise renumber(exc, doc) from None
-        problems = exc.problems
+        per_sighting = [(hit[0], hit[1], message) for hit, message in hits if hit is not None]
     kept = doc.model_copy(deep=True)
-    for k in bad:
+    for k in {k for k, _rest, _message in per_sighting}:
         kept.sightings[k].excluded = True
         kept.sightings[k].exclusion_reason = "skipped: " + "; ".join(
-            p.message for p in problems if _sighting_of(p.field) == k)
+            message for j, _rest, message in per_sighting if j == k)
     skipped = skipped + [
-        {"sighting": doc.source_index(k), "field": f"sightings[{doc.source_index(k)}]"
-         + p.field[p.field.index("]") + 1:], "message": p.message}
-        for p in problems for k in [_sighting_of(p.field)]
+        {"sighting": doc.source_index(k), "field": f"sightings[{doc.source_index(k)}]{rest}",
+         "message": message}
+        for k, rest, message in per_sighting
     ]
     try:
         readings = prepare(kept, ctx, need_utc=need_utc)

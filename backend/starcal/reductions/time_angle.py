@@ -22,7 +22,7 @@ import numpy as np
 from ..astro.places import Site, observed_places
 from ..astro.spherical import ARCSEC_PER_RAD, wrap_pi
 from ..errors import InputError
-from ..exchange import Document
+from ..exchange import Document, SiteIn
 from . import low_elevation
 from .common import ReductionContext, provenance
 from .deflection import SiteCoordinates, site_coordinates
@@ -43,7 +43,7 @@ def _stats(daz: np.ndarray, de: np.ndarray) -> dict:
     }
 
 
-def _site(doc: Document) -> tuple[Site, SiteCoordinates]:
+def _site(doc: Document) -> tuple[Site, SiteCoordinates, SiteIn]:
     if doc.site is None:
         raise InputError("the time-angle method needs the station's surveyed coordinates: give "
                          "site.latitude_deg, site.longitude_deg and site.height_m (or use the arc-length "
@@ -55,21 +55,22 @@ def _site(doc: Document) -> tuple[Site, SiteCoordinates]:
     s = doc.site
     coords = site_coordinates(s)
     lat, lon = coords.astronomical(s.latitude_deg, s.longitude_deg)
-    return Site(lat, lon, s.height_m), coords
+    return Site(lat, lon, s.height_m), coords, s
 
 
 def reduce(doc: Document, ctx: ReductionContext) -> dict:
     """Time-angle report of ``doc`` (JSON-ready); :class:`InputError` names bad input."""
-    site, coords = _site(doc)
+    site, coords, given = _site(doc)
     warnings = [f"option {k!r} is not a time_angle option and was ignored"
                 for k in doc.options if k not in OPTIONS]
     doc, r, skipped = prepare_skipping(doc, ctx, need_utc=True)
-    places = observed_places(r.stars, r.utc, site, meteo=r.meteo, eo=r.eo, refraction=r.refraction_model)
+    r_utc, r_eo = r.timed()
+    places = observed_places(r.stars, r_utc, site, meteo=r.meteo, eo=r_eo, refraction=r.refraction_model)
     faces = [doc.sightings[i].face or "L" for i in r.index]
     az_read = reduced_azimuth_rad(r.azimuth_rad, faces)
     daz = wrap_pi(az_read - places.azimuth_rad) * np.cos(places.elevation_rad) * ARCSEC_PER_RAD
     de = (r.elevation_obs_rad - places.elevation_rad) * ARCSEC_PER_RAD
-    utc = [s + "Z" for s in r.utc.isot]
+    utc = [s + "Z" for s in r_utc.isot]
     rows = [
         {
             "sighting": doc.source_index(int(i)),
@@ -90,7 +91,7 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
     if set(faces) == {"L", "R"}:
         is_r = np.array([f == "R" for f in faces])
         by_face = {"L": _stats(daz[~is_r], de[~is_r]), "R": _stats(daz[is_r], de[is_r])}
-    warnings.extend(r.eo.warnings)
+    warnings.extend(r_eo.warnings)
     warnings.extend(r.notes)
     report = {
         "method": "time_angle",
@@ -100,8 +101,8 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
         "site": {"latitude_deg": site.latitude_deg, "longitude_deg": site.longitude_deg,
                  "height_m": site.height_m, "approximate": False},
         "coordinates": {**coords.describe("the site's latitude and longitude"),
-                        **({"given": {"latitude_deg": doc.site.latitude_deg,
-                                      "longitude_deg": doc.site.longitude_deg}} if coords.geodetic else {})},
+                        **({"given": {"latitude_deg": given.latitude_deg,
+                                      "longitude_deg": given.longitude_deg}} if coords.geodetic else {})},
         "warnings": warnings,
         "provenance": provenance(
             ctx, r, site_approximate=False,

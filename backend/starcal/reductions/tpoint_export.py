@@ -12,6 +12,7 @@ comment, as the fit leaves them out by default.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from datetime import date
 
 import numpy as np
@@ -38,7 +39,7 @@ def write_tpoint(caption: str, latitude_deg: float, day: date,
                  observed_azimuth_deg: np.ndarray, observed_elevation_deg: np.ndarray,
                  raw_azimuth_deg: np.ndarray, raw_elevation_deg: np.ndarray,
                  labels: list[str], *, run: tuple[float | None, ...] = (),
-                 comments: list[str] = ()) -> str:
+                 comments: Sequence[str] = ()) -> str:
     """TPOINT ALTAZ text; azimuths given north through east. ``run`` = (temperature °C,
     pressure hPa, height m, relative humidity, wavelength µm), written up to the first None."""
     to_tp = lambda a: np.mod(180.0 - np.asarray(a, dtype=float), 360.0)  # noqa: E731

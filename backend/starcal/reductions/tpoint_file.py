@@ -247,8 +247,8 @@ def read_tpoint(text: str, azimuth_convention: str | None = None) -> TpointRun:
                 f"found {what}: {body!r}"))
             continue
         if len(vals) >= 12:  # sexagesimal: d m s per angle, the sign on the degrees
-            sexa = [_dms(tokens[3 * k], vals[3 * k:3 * k + 3]) for k in range(4)]
-            if any(x is None for x in sexa):
+            sexa = [x for k in range(4) if (x := _dms(tokens[3 * k], vals[3 * k:3 * k + 3])) is not None]
+            if len(sexa) < 4:
                 problems.append(Problem(f"line {lineno}", "minutes and seconds must be 0 ≤ m, s < 60 "
                                         f"in d m s angles: {body!r}"))
                 continue
@@ -285,10 +285,11 @@ def read_tpoint(text: str, azimuth_convention: str | None = None) -> TpointRun:
     if len(problems) > MAX_PROBLEMS:
         rest = problems[MAX_PROBLEMS:]
         problems = problems[:MAX_PROBLEMS] + [Problem(
-            f"{rest[0].field}..{rest[-1].field.removeprefix('line ')}",
+            f"{rest[0].field}..{(rest[-1].field or '').removeprefix('line ')}",
             f"{len(rest)} more unreadable lines, not listed: is this a TPOINT ALTAZ file?")]
     if problems:
         raise InputError.collect(problems)
+    assert params is not None  # no run-parameters line, or a bad one, is a problem above
 
     stated = stated_convention(comments)
     notes: list[str] = []

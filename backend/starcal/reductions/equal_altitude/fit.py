@@ -43,7 +43,9 @@ class GroupData:
         return v, az
 
 
-def gauss_newton(data: GroupData, used: np.ndarray, x0: np.ndarray) -> tuple[np.ndarray, object, int]:
+def gauss_newton(
+    data: GroupData, used: np.ndarray, x0: np.ndarray
+) -> tuple[np.ndarray, least_squares.Fit, int]:
     """(x, fit, iterations) of the sightings ``used``, from ``x0``."""
     x = np.array(x0, dtype=float)
     d = data.directions[used]

@@ -75,16 +75,11 @@ def parse_options(doc: Document) -> Options:
     reject = number("reject_sigma", 3.0, 0.0, 100.0)
     if 0 < reject < 2.0:
         problems.append(Problem("options.reject_sigma", "use 0 (no rejection) or at least 2"))
-    out = dict(
-        relaxed_m0=flag("relaxed_m0"),
-        refraction_scale=flag("refraction_scale"),
-        reject_sigma=reject,
-        keep_failed_groups=flag("keep_failed_groups"),
-        observer=text("observer"),
-        instrument=text("instrument"),
-        max_group_span_h=number("max_group_span_h", 12.0, 0.1, 48.0),
-        reject_stars=flag("reject_stars", True),
-    )
+    relaxed_m0, refraction_scale = flag("relaxed_m0"), flag("refraction_scale")
+    keep_failed_groups = flag("keep_failed_groups")
+    observer, instrument = text("observer"), text("instrument")
+    max_group_span_h = number("max_group_span_h", 12.0, 0.1, 48.0)
+    reject_stars = flag("reject_stars", True)
     grade = opts.get("grade", 2)
     if grade not in (1, 2, "1", "2"):
         problems.append(Problem("options.grade", "must be 1 or 2"))
@@ -93,6 +88,8 @@ def parse_options(doc: Document) -> Options:
     if problems:
         raise InputError.collect(problems)
     rs = load_rule_set(rule_set_name, grade)
-    return Options(grade=int(grade), rule_set=rs, **out)
+    return Options(grade=int(grade), rule_set=rs, relaxed_m0=relaxed_m0, refraction_scale=refraction_scale,
+                   reject_sigma=reject, keep_failed_groups=keep_failed_groups, observer=observer,
+                   instrument=instrument, max_group_span_h=max_group_span_h, reject_stars=reject_stars)
 
 

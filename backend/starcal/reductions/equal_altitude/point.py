@@ -16,6 +16,12 @@ from .options import Options
 MIN_GROUPS_EQ9 = 3
 
 
+def _eq9(deviations: np.ndarray) -> float:
+    """Eq. 9: m = sqrt(Σv² / (n(n − 1))) over the n group deviations (n ≥ 2)."""
+    n = deviations.size
+    return float(np.sqrt((deviations**2).sum() / (n * (n - 1))))
+
+
 def point_result(used: list[dict], groups: list[dict], solutions, readings, opts: Options,
                  known_latitude_deg: float | None, known_longitude_deg: float | None):
     """Mean of the groups, its σ, deviations (table 5) and eq. 6-8 limits.
@@ -35,10 +41,10 @@ def point_result(used: list[dict], groups: list[dict], solutions, readings, opts
     sig_lon = np.array([r["sigma_longitude_s"] for r in used])
     formal_lat = float(np.sqrt((sig_lat**2).sum()) / n)
     formal_lon = float(np.sqrt((sig_lon**2).sum()) / n)
-    eq9_lat = float(np.sqrt((dev_lat_as**2).sum() / (n * (n - 1)))) if n >= 2 else None
-    eq9_lon = float(np.sqrt((dev_lon_s**2).sum() / (n * (n - 1)))) if n >= 2 else None
+    eq9_lat = _eq9(dev_lat_as) if n >= 2 else None
+    eq9_lon = _eq9(dev_lon_s) if n >= 2 else None
     if n >= MIN_GROUPS_EQ9:
-        m_lat, m_lon, kind = eq9_lat, eq9_lon, "eq9"
+        m_lat, m_lon, kind = _eq9(dev_lat_as), _eq9(dev_lon_s), "eq9"
         source = "eq. 9: sqrt(sum v^2 / (n (n - 1))) over the group results"
     else:
         m_lat, m_lon, kind = formal_lat, formal_lon, "formal"

@@ -3,24 +3,24 @@
 from __future__ import annotations
 
 import math
-from datetime import timedelta
+from datetime import datetime, timedelta
 
 import numpy as np
 
 from ...astro.places import Site, observed_places
 from ...errors import InputError
 from ...exchange import Document
-from ..common import ReductionContext, provenance
+from ..common import Readings, ReductionContext, provenance
 from ..deflection import site_coordinates
 from ..skipping import prepare_skipping
 from .fit import MIN_STARS
 from .group_report import group_report, iso, wrap_deg
 from .groups import group_labels, ordered_unique, star_keys, validate_groups
 from .model import itrs_directions
-from .options import parse_options
+from .options import Options, parse_options
 from .point import point_result
 from .robust_start import Suspect, name_wrong_stars
-from .solver import solve_group
+from .solver import GroupSolution, solve_group
 
 
 def _outlier_rule(opts) -> str:
@@ -34,7 +34,8 @@ def _outlier_rule(opts) -> str:
             f"keeping at least {MIN_STARS} stars; more than 1/5 rejected flags the group")
 
 
-def _identify_rejected_stars(solutions, labels, readings, site0, opts, ctx):
+def _identify_rejected_stars(solutions: dict[str, GroupSolution], labels: np.ndarray, readings: Readings,
+                             site0: Site, opts: Options, ctx: ReductionContext) -> dict:
     """{group: {star key: identified_as}} for every star the robust start rejected."""
     suspects, where = [], []
     for g, sol in solutions.items():
@@ -50,10 +51,22 @@ def _identify_rejected_stars(solutions, labels, readings, site0, opts, ctx):
     out: dict = {g: {} for g in solutions}
     if not suspects:
         return out
-    found = name_wrong_stars(suspects, ctx.effective_catalog, readings.utc, readings.elevation_rad,
-                     readings.refraction_rad, site0, opts.reject_sigma, readings.eo)
+    utc, eo = readings.timed()
+    found = name_wrong_stars(suspects, ctx.effective_catalog, utc, readings.elevation_rad,
+                             readings.refraction_rad, site0, opts.reject_sigma, eo)
     for (g, star), ident in zip(where, found, strict=True):
         out[g][star] = ident
+    return out
+
+
+def _stamps(doc: Document, rows: np.ndarray) -> list[datetime]:
+    """The UTC of the sightings ``rows`` of ``doc`` (each has one: prepared with need_utc)."""
+    out = []
+    for k in rows:
+        t = doc.sightings[int(k)].utc
+        if t is None:
+            raise ValueError(f"sightings[{int(k)}] has no UTC: prepare the readings with need_utc=True")
+        out.append(t)
     return out
 
 
@@ -73,25 +86,27 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
         raise InputError(
             "equal altitude needs an approximate site (latitude_deg, longitude_deg, height_m) to "
             "start from: a map or tablet GNSS position is enough", "site")
-    coords = site_coordinates(doc.site)
+    given = doc.site
+    coords = site_coordinates(given)
     doc, readings, skipped = prepare_skipping(doc, ctx, need_utc=True)
+    utc, eo = readings.timed()
     # report every sighting by its position in the submitted document
     rows_in_doc = readings.index
     if doc.skipped:
         readings.index = np.array([doc.source_index(int(k)) for k in rows_in_doc], dtype=int)
-    stamps = [doc.sightings[int(k)].utc for k in rows_in_doc]
-    mjd = np.asarray(readings.utc.mjd, dtype=float)
+    stamps = _stamps(doc, rows_in_doc)
+    mjd = np.asarray(utc.mjd, dtype=np.float64)
     labels, group_notes = group_labels(doc, rows_in_doc, readings.index)
     keys = star_keys(readings)
     n_unknowns = 4 if opts.refraction_scale else 3
     validate_groups(labels, keys, mjd, readings, opts, n_unknowns)
 
-    lat0, lon0 = coords.astronomical(doc.site.latitude_deg, doc.site.longitude_deg)
-    site0 = Site(lat0, wrap_deg(lon0), doc.site.height_m)
-    places = observed_places(readings.stars, readings.utc, site0, eo=readings.eo)
+    lat0, lon0 = coords.astronomical(given.latitude_deg, given.longitude_deg)
+    site0 = Site(lat0, wrap_deg(lon0), given.height_m)
+    places = observed_places(readings.stars, utc, site0, eo=eo)
     directions = itrs_directions(places.azimuth_rad, places.elevation_unrefracted_rad, site0)
 
-    warnings = list(readings.eo.warnings) + list(readings.notes) + group_notes
+    warnings = list(eo.warnings) + list(readings.notes) + group_notes
     solutions = {}
     for g in ordered_unique(labels):
         rows = np.flatnonzero(labels == g)
@@ -156,8 +171,8 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
     if coords.geodetic:
         coordinates["given"] = {"known_latitude_deg": doc.known_latitude_deg,
                                 "known_longitude_deg": doc.known_longitude_deg,
-                                "site_latitude_deg": doc.site.latitude_deg,
-                                "site_longitude_deg": doc.site.longitude_deg}
+                                "site_latitude_deg": given.latitude_deg,
+                                "site_longitude_deg": given.longitude_deg}
         coordinates["astronomical"] = {"known_latitude_deg": known_lat, "known_longitude_deg": known_lon,
                                        "site_latitude_deg": site0.latitude_deg,
                                        "site_longitude_deg": site0.longitude_deg}

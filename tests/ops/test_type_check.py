@@ -15,9 +15,9 @@ MYPY = Path(sys.executable).with_name("mypy")
 CONFIG = tomllib.loads((REPO / "pyproject.toml").read_text())["tool"]["mypy"]
 
 
-def _mypy(*args: str, cwd: Path = REPO, cache: Path) -> subprocess.CompletedProcess:
-    return subprocess.run([str(MYPY), "--config-file", str(REPO / "pyproject.toml"), "--cache-dir", str(cache),
-                           *args], cwd=cwd, capture_output=True, text=True, timeout=600)
+def _mypy(*args: str, cache: Path) -> subprocess.CompletedProcess:
+    return subprocess.run([str(MYPY), "--config-file", str(REPO / "pyproject.toml"), "--cache-dir",
+                           str(cache), *args], cwd=REPO, capture_output=True, text=True, timeout=600)
 
 
 def test_make_lint_runs_mypy():

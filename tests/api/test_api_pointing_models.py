@@ -185,7 +185,7 @@ def test_correct_needs_exactly_one_model(api, extra, field, status):
 
 @pytest.fixture(scope="module")
 def night():
-    # index and collimation errors the model removes (as tests/core/test_pointing_model_session.py)
+    # index and collimation errors the model removes (as tests/core/reductions/test_pointing_model_session.py)
     return make_night(31, n_pairs=8, ie_arcsec=45.0, collimation_arcsec=25.0, noise_arcsec=0.3)
 
 

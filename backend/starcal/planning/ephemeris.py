@@ -21,7 +21,7 @@ from .common import iso, site_dict, stars_by_grid, unix_ms
 
 #: ephemeris grid of the arc-length plan: step [s] and margin before / after the window [s].
 #: 4-point Lagrange interpolation of the unit vectors on a 60 s grid errs by < 1e-5" (tested:
-#: tests/core/test_plan_ephemeris.py); values are kept to 1e-9° (0.0000036").
+#: tests/core/planning/test_plan_ephemeris.py); values are kept to 1e-9° (0.0000036").
 EPHEMERIS_STEP_S = 60.0
 EPHEMERIS_MARGIN_S = 1800.0
 EPHEMERIS_DECIMALS = 9

@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from starcal.standards.months import add_months
 
-MODULE = Path(__file__).resolve().parents[2] / "frontend" / "review" / "historyview.js"
+MODULE = Path(__file__).resolve().parents[3] / "frontend" / "review" / "historyview.js"
 SCRIPT = """
 const cases = JSON.parse(process.argv[1]);
 import(process.argv[2]).then((m) => {

@@ -19,7 +19,7 @@ from astropy.coordinates import Angle
 from starcal.cli import EXIT_BROKEN_PIPE, main
 from starcal.cli.text import dms, hms, num
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[3]
 EXAMPLES = REPO / "examples"
 #: a float printed with its binary noise, e.g. 0.025389999999999996
 NOISY = re.compile(r"\d\.\d{9,}")

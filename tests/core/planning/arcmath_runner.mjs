@@ -1,5 +1,5 @@
 // Runs frontend/js/arcmath.js on cases from stdin (JSON) and writes the answers (JSON) to stdout.
-// Used by tests/core/test_arcmath_js.py: node --input-type is not needed, the module is loaded
+// Used by tests/core/planning/test_arcmath_js.py: node --input-type is not needed, the module is loaded
 // from its source as a data: URL (it imports nothing), so no package.json "type" is required.
 //
 // stdin: {module: "<path of arcmath.js>", refraction: [[el_obs_rad, p, t, rh, wl], ...],

@@ -1,6 +1,6 @@
 """frontend/js/arcmath.js (the tablet's provisional arc residuals) against the Python truth.
 
-The JS runs in node (tests/core/arcmath_runner.mjs) on cases generated here:
+The JS runs in node (tests/core/planning/arcmath_runner.mjs) on cases generated here:
 refraction removal vs starcal.astro.refraction (< 1e-4"), the arc formula vs
 starcal.astro.spherical.arc_rad (< 1e-6"), the ephemeris interpolation vs direct observed
 places (< 0.001"), and whole provisional pair residuals vs the server's compensated-mode
@@ -25,7 +25,7 @@ from starcal.astro.stars import resolve_targets
 from starcal.planning import ArcPlanOptions, plan_arc_length
 from starcal.reductions import reduce_document
 
-REPO = Path(__file__).resolve().parents[2]
+REPO = Path(__file__).resolve().parents[3]
 MODULE = REPO / "frontend" / "js" / "arcmath.js"
 RUNNER = Path(__file__).with_name("arcmath_runner.mjs")
 PLAN_SITE = Site(40.0, 116.3, 50.0)  # the session's (approximate) site

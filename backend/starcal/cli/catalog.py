@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any
 
 
 def register(sub) -> None:
@@ -23,8 +24,6 @@ def register(sub) -> None:
 
 
 def run_find(args: argparse.Namespace) -> int:
-    from typing import Any
-
     import numpy as np
 
     from ..astro.names import names_table, resolve_hip

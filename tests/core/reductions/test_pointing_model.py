@@ -300,3 +300,14 @@ def test_fixed_terms_are_held_and_reported(mmt_data):
     assert err.value.field == "fixed.CA"
     with pytest.raises(InputError, match="TF and HECE"):
         pm.fit(mmt_data, ["IA", "HECE"], fixed={"TF": 1.0})
+
+
+def test_points_without_labels_are_numbered_in_the_report():
+    """An empty label list (as well as none) numbers the points, so the report can name each one."""
+    rng = np.random.default_rng(8)
+    az, el = _sky(rng, 12)
+    raw_az, raw_el = _raw_from_truth(az, el, TRUTH, rng, 1.0)
+    for data in (pm.PointingData(az, el, raw_az, raw_el), pm.PointingData(az, el, raw_az, raw_el, [])):
+        assert data.labels == [f"point {i}" for i in range(12)]
+        rep = pm.fit(data, ["IA", "IE"]).to_dict()
+        assert [p["label"] for p in rep["residuals"]] == data.labels

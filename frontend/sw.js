@@ -22,6 +22,9 @@ const REVIEW = [
   "/review/common.js", "/review/messages.js", "/review/charts.js", "/review/dashboard.js", "/review/historyview.js",
   "/review/session.js", "/review/sessionview.js", "/review/report.js", "/review/downloads.js", "/review/offline.js",
   "/vendor/plotly.min.js",
+  "/admin/", "/admin/index.html", "/admin/admin.css", "/admin/admin.js", "/admin/crud.js", "/admin/files.js",
+  "/admin/forms.js", "/admin/keys.js", "/admin/link.js", "/admin/messages.js", "/admin/resources.js",
+  "/admin/servererrors.js", "/admin/show.js", "/admin/text.js",
 ];
 const CACHED_API = ["/api/v1/planner", "/api/v1/instruments", "/api/v1/sites", "/api/v1/base-points"];
 

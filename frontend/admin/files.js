@@ -1,0 +1,144 @@
+// Star catalogs and IERS uploads: a file read in the browser and sent as text (the API takes
+// JSON {content, ...}), and the lists the server keeps. Uploading is a supervisor's; putting an
+// earlier IERS upload back in use is an admin's (POST /api/v1/eop/{id}/activate).
+import { api, el, t } from "../review/common.js";
+import { buildForm } from "./forms.js";
+import { enumText, mjdDate, utc } from "./show.js";
+
+const MAX_BYTES = 5_000_000; // the server's body limit is 5 MiB, the JSON quoting included
+const NAME = /^[A-Za-z0-9_.-]+$/;
+
+/** A name the API accepts made from a file's name ("os bsc (v2).utf8" → "os_bsc_v2"). */
+export function plainName(fileName) {
+  return fileName.replace(/\.[^.]*$/, "").replace(/[^A-Za-z0-9_.-]+/g, "_").replace(/^[_.]+|_+$/g, "").slice(0, 100) || "catalog";
+}
+
+function table(id, headers, rows) {
+  return el("div", { class: "scroll" }, el("table", { id }, el("thead", {}, el("tr", {}, headers.map((h) => el("th", {}, t(h))))),
+    el("tbody", {}, rows)));
+}
+
+function head(titleKey, buttonId, onNew) {
+  return el("div", { class: "section-head" }, el("h2", {}, t(titleKey)),
+    onNew ? el("button", { type: "button", id: buttonId, onclick: onNew }, t("admin.new")) : null);
+}
+
+export async function renderCatalogs(section, ctx) {
+  const rows = await api("/api/v1/catalogs");
+  const slot = el("div", { class: "form-slot", id: "slot-catalogs" });
+  const status = el("p", { class: "status", id: "status-catalogs", role: "status" });
+  const open = () => {
+    const form = buildForm({
+      prefix: "catalogs", mode: "create",
+      specs: [
+        { name: "content", type: "file", required: true, maxBytes: MAX_BYTES, label: "admin.f.file", accept: ".csv,.utf8,.txt,.dat,text/*" },
+        { name: "name", type: "text", required: true, maxLength: 100, pattern: NAME, patternChars: "_ . -" },
+        { name: "format", type: "select", required: true, default: "csv", options: () => ["csv", "os-bsc"].map((f) => [f, enumText("format", f)]) },
+        { name: "description", type: "textarea", maxLength: 2000, wide: true },
+      ],
+      onCancel: () => slot.replaceChildren(),
+      onSubmit: async (_body, values) => {
+        const body = { name: values.name, format: values.format, content: await values.content.text() };
+        if (values.description) body.description = values.description;
+        const row = await api("/api/v1/catalogs", { method: "POST", body });
+        await renderCatalogs(section, ctx);
+        const msg = document.getElementById("status-catalogs");
+        msg.textContent = t("admin.catalogs.uploaded", { name: row.name, n: row.n_stars });
+        msg.dataset.id = String(row.id);
+      },
+    });
+    const file = form.querySelector("#f-catalogs-content");
+    file.addEventListener("change", () => {
+      const f = file.files[0];
+      if (!f) return;
+      const name = form.querySelector("#f-catalogs-name");
+      if (!name.value) name.value = plainName(f.name);
+      form.querySelector("#f-catalogs-format").value = /\.csv$/i.test(f.name) ? "csv" : "os-bsc";
+    });
+    slot.replaceChildren(form);
+  };
+  const body = rows.map((r) => el("tr", { dataset: { id: String(r.id) } },
+    el("td", { class: "num" }, String(r.id)), el("td", { dataset: { field: "name" } }, r.name),
+    el("td", { dataset: { field: "source_format" } }, enumText("format", r.source_format)),
+    el("td", { class: "num", dataset: { field: "n_stars" } }, String(r.n_stars)),
+    el("td", {}, t(r.is_default ? "admin.yes" : "admin.no")), el("td", {}, r.description || t("admin.not_set")),
+    el("td", {}, utc(r.created_at))));
+  section.replaceChildren(head("admin.sec.catalogs", "new-catalogs", ctx.role !== "observer" ? open : null),
+    el("p", { class: "muted" }, t("admin.catalogs.intro")), status, slot,
+    table("list-catalogs", ["admin.id", "admin.f.name", "admin.f.format", "admin.f.n_stars", "admin.f.is_default",
+      "admin.f.description", "admin.created_at"], body));
+}
+
+/** "UT1-UTC measured to 2026-03-01" from the server's description, or null. */
+function measuredTo(description) {
+  const m = /measured to (\d{4}-\d{2}-\d{2}|-)/.exec(description || "");
+  return m && m[1] !== "-" ? m[1] : null;
+}
+
+function rowsOf(description) {
+  const m = /(\d+) rows/.exec(description || "");
+  return m ? t("admin.eop.rows", { n: m[1] }) : "";
+}
+
+export async function renderEop(section, ctx) {
+  const rows = await api("/api/v1/eop");
+  const slot = el("div", { class: "form-slot", id: "slot-eop" });
+  const status = el("p", { class: "status", id: "status-eop", role: "status" });
+  const open = () => {
+    const form = buildForm({
+      prefix: "eop", mode: "create",
+      specs: [
+        { name: "content", type: "file", required: true, maxBytes: MAX_BYTES, label: "admin.f.file", accept: ".data,.all,.daily,.txt,text/*" },
+        { name: "filename", type: "text", maxLength: 200, pattern: /^[A-Za-z0-9_][A-Za-z0-9_.-]*$/, patternChars: "_ . -" },
+      ],
+      onCancel: () => slot.replaceChildren(),
+      onSubmit: async (_body, values) => {
+        const body = { filename: values.filename || "finals2000A.data", content: await values.content.text() };
+        const row = await api("/api/v1/eop", { method: "POST", body });
+        await renderEop(section, ctx);
+        const msg = document.getElementById("status-eop");
+        msg.textContent = t("admin.eop.uploaded", { id: row.id });
+        msg.dataset.id = String(row.id);
+      },
+    });
+    const file = form.querySelector("#f-eop-content");
+    file.addEventListener("change", () => {
+      const f = file.files[0];
+      const name = form.querySelector("#f-eop-filename");
+      if (f && !name.value) name.value = f.name.replace(/[^A-Za-z0-9_.-]+/g, "_").replace(/^[.-]+/, "");
+    });
+    slot.replaceChildren(form);
+  };
+  const activate = (row) => {
+    const b = el("button", { type: "button", class: "secondary activate", dataset: { id: String(row.id) } }, t("admin.eop.activate"));
+    b.addEventListener("click", async () => {
+      b.disabled = true;
+      try {
+        await api(`/api/v1/eop/${row.id}/activate`, { method: "POST" });
+        await renderEop(section, ctx);
+        const msg = document.getElementById("status-eop");
+        msg.textContent = t("admin.eop.activated", { id: row.id });
+        msg.dataset.id = String(row.id);
+      } catch (err) {
+        b.disabled = false;
+        b.after(el("span", { class: "error", role: "alert" }, err.status === 403 ? t("admin.forbidden") : err.message));
+      }
+    });
+    return b;
+  };
+  const body = rows.map((r) => el("tr", { dataset: { id: String(r.id) }, class: r.active ? "active" : "" },
+    el("td", { class: "num" }, String(r.id)), el("td", { dataset: { field: "filename" } }, r.filename),
+    el("td", { dataset: { field: "coverage" } }, t("admin.eop.range", { from: mjdDate(r.mjd_first), to: mjdDate(r.mjd_last) }), " ", el("small", { class: "muted" }, rowsOf(r.description))),
+    el("td", { dataset: { field: "measured" } }, measuredTo(r.description) || t("admin.not_set")),
+    el("td", {}, utc(r.created_at)), el("td", {}, utc(r.activated_at)),
+    el("td", { dataset: { field: "active" } }, r.active ? el("span", { class: "status-badge approved" }, t("admin.eop.in_use")) : ""),
+    el("td", { class: "sha" }, el("code", { title: r.sha256 }, r.sha256.slice(0, 12))),
+    el("td", {}, !r.active && ctx.role === "admin" ? activate(r) : null)));
+  section.replaceChildren(head("admin.sec.eop", "new-eop", ctx.role !== "observer" ? open : null),
+    el("p", { class: "muted" }, t("admin.eop.intro")),
+    rows.some((r) => r.active) ? null : el("p", { class: "muted", id: "eop-none-active" }, t("admin.eop.none_active")),
+    ctx.role === "admin" ? null : el("p", { class: "muted", id: "eop-admin-activates" }, t("admin.eop.admin_activates")),
+    status, slot,
+    table("list-eop", ["admin.id", "admin.f.filename", "admin.f.coverage", "admin.f.measured", "admin.created_at",
+      "admin.f.activated_at", "admin.f.active_eop", "admin.f.sha256", "admin.actions"], body));
+}

@@ -25,8 +25,7 @@ export async function renderRegister(section, res, ctx) {
         const saved = record
           ? await api(`${res.path}/${record.id}`, { method: "PATCH", body })
           : await api(res.path, { method: "POST", body });
-        slot.replaceChildren();
-        await renderRegister(section, res, ctx);
+        await renderRegister(section, res, ctx); // a fresh section: the form and old status go
         const msg = document.getElementById(`status-${res.key}`);
         msg.textContent = record ? t("admin.saved") : t("admin.created", { id: saved.id });
         msg.dataset.id = String(saved.id);

@@ -57,6 +57,7 @@ export const ADMIN_MESSAGES = {
     "admin.coords.geodetic": "Geodetic (with ξ, η)",
 
     "admin.f.username": "User name",
+    "admin.f.created_at": "Created",
     "admin.f.full_name": "Full name",
     "admin.f.role": "Role",
     "admin.f.active": "Active",
@@ -245,6 +246,7 @@ export const ADMIN_MESSAGES = {
     "admin.coords.geodetic": "大地坐标（含 ξ、η）",
 
     "admin.f.username": "用户名",
+    "admin.f.created_at": "创建时间",
     "admin.f.full_name": "姓名",
     "admin.f.role": "角色",
     "admin.f.active": "启用",

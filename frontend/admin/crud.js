@@ -2,7 +2,7 @@
 // an "Edit" form per row (PATCH). Which role may create and edit comes from the resource.
 import { api, el, t } from "../review/common.js";
 import { buildForm } from "./forms.js";
-import { cell } from "./show.js";
+import { cell, put } from "./show.js";
 
 /**
  * res: {key, path, title, columns: [name | {name, render}], specs: (ctx) => [...],
@@ -47,7 +47,7 @@ export async function renderRegister(section, res, ctx) {
     columns.map((c) => el("td", { dataset: { field: c.name } }, c.render ? c.render(row, ctx) : cell(c.name, row[c.name], ctx))),
     mayEdit ? el("td", {}, el("button", { type: "button", class: "secondary edit", dataset: { id: String(row.id) },
       onclick: () => open(row) }, t("admin.edit"))) : null));
-  section.replaceChildren(
+  put(section, 
     el("div", { class: "section-head" }, el("h2", {}, t(res.title)),
       mayCreate ? el("button", { type: "button", id: `new-${res.key}`, onclick: () => open(null) }, t("admin.new")) : null),
     res.intro ? el("p", { class: "muted" }, t(res.intro)) : null,

@@ -3,7 +3,7 @@
 // earlier IERS upload back in use is an admin's (POST /api/v1/eop/{id}/activate).
 import { api, el, t } from "../review/common.js";
 import { buildForm } from "./forms.js";
-import { enumText, mjdDate, utc } from "./show.js";
+import { enumText, mjdDate, put, utc } from "./show.js";
 
 const MAX_BYTES = 5_000_000; // the server's body limit is 5 MiB, the JSON quoting included
 const NAME = /^[A-Za-z0-9_.-]+$/;
@@ -63,7 +63,7 @@ export async function renderCatalogs(section, ctx) {
     el("td", { class: "num", dataset: { field: "n_stars" } }, String(r.n_stars)),
     el("td", {}, t(r.is_default ? "admin.yes" : "admin.no")), el("td", {}, r.description || t("admin.not_set")),
     el("td", {}, utc(r.created_at))));
-  section.replaceChildren(head("admin.sec.catalogs", "new-catalogs", ctx.role !== "observer" ? open : null),
+  put(section, head("admin.sec.catalogs", "new-catalogs", ctx.role !== "observer" ? open : null),
     el("p", { class: "muted" }, t("admin.catalogs.intro")), status, slot,
     table("list-catalogs", ["admin.id", "admin.f.name", "admin.f.format", "admin.f.n_stars", "admin.f.is_default",
       "admin.f.description", "admin.created_at"], body));
@@ -134,7 +134,7 @@ export async function renderEop(section, ctx) {
     el("td", { dataset: { field: "active" } }, r.active ? el("span", { class: "status-badge approved" }, t("admin.eop.in_use")) : ""),
     el("td", { class: "sha" }, el("code", { title: r.sha256 }, r.sha256.slice(0, 12))),
     el("td", {}, !r.active && ctx.role === "admin" ? activate(r) : null)));
-  section.replaceChildren(head("admin.sec.eop", "new-eop", ctx.role !== "observer" ? open : null),
+  put(section, head("admin.sec.eop", "new-eop", ctx.role !== "observer" ? open : null),
     el("p", { class: "muted" }, t("admin.eop.intro")),
     rows.some((r) => r.active) ? null : el("p", { class: "muted", id: "eop-none-active" }, t("admin.eop.none_active")),
     ctx.role === "admin" ? null : el("p", { class: "muted", id: "eop-admin-activates" }, t("admin.eop.admin_activates")),

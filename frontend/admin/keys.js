@@ -3,7 +3,7 @@
 // account and sees the keys they made; an admin may make a key for any account and sees all.
 import { api, el, t } from "../review/common.js";
 import { buildForm } from "./forms.js";
-import { cell, enumText, utc } from "./show.js";
+import { cell, enumText, put, utc } from "./show.js";
 
 const SCOPES = ["ingest", "read", "account"];
 
@@ -80,13 +80,13 @@ export async function renderKeys(section, ctx) {
     "admin.created_at", "admin.f.last_used_at", "admin.f.revoked_at", "admin.actions"].map((k) => el("th", {}, t(k))));
   const body = rows.map((r) => el("tr", { dataset: { id: String(r.id) }, class: r.revoked_at ? "revoked" : "" },
     el("td", { class: "num" }, String(r.id)), el("td", { dataset: { field: "name" } }, r.name),
-    el("td", { dataset: { field: "prefix" } }, el("code", {}, `${r.prefix}…`)),
+    el("td", { dataset: { field: "prefix" } }, el("code", {}, `sk_${r.prefix}_…`)),
     el("td", { dataset: { field: "scope" } }, enumText("scope", r.scope)),
     el("td", { dataset: { field: "user_id" } }, cell("user_id", r.user_id, ctx)),
     el("td", {}, utc(r.created_at)), el("td", {}, utc(r.last_used_at)),
     el("td", { dataset: { field: "revoked_at" } }, r.revoked_at ? t("admin.keys.revoked", { when: utc(r.revoked_at) }) : t("admin.keys.active")),
     el("td", {}, r.revoked_at ? null : revokeButton(r))));
-  section.replaceChildren(
+  put(section, 
     el("div", { class: "section-head" }, el("h2", {}, t("admin.sec.keys")),
       el("button", { type: "button", id: "new-keys", onclick: openForm }, t("admin.new"))),
     el("p", { class: "muted" }, t("admin.keys.intro")),

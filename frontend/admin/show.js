@@ -40,3 +40,8 @@ export function cell(name, value, ctx = {}) {
   if (Array.isArray(value)) return value.length ? value.join(", ") : t("admin.not_set");
   return String(value);
 }
+
+/** Replace ``node``'s children with ``children``, leaving out the null ones. */
+export function put(node, ...children) {
+  node.replaceChildren(...children.filter((c) => c !== null && c !== undefined && c !== false));
+}

@@ -43,6 +43,7 @@ def test_admin_creates_every_register_record_and_the_api_returns_it(new_context,
     row = page.locator(f"#list-instruments tr[data-id='{ins_id}']")
     assert row.locator("td[data-field='serial']").inner_text() == instrument["serial"]
     assert row.locator("td[data-field='kind']").inner_text() == "Total station"
+    assert "null" not in page.inner_text("#admin-section")
     page.screenshot(path=str(test_output / "admin-instruments-tablet.png"), full_page=True)
 
     go(page, "sites")

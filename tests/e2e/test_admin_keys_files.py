@@ -1,0 +1,144 @@
+"""Administration pages, station keys and uploads: a station key is shown once, authenticates a
+request as X-API-Key, is never retrievable again and stops working when revoked; a catalog CSV
+uploaded through the page is the catalog the API serves; an IERS finals2000A file uploaded and
+then an earlier upload activated change what /api/v1/eop reports in use."""
+
+from __future__ import annotations
+
+import uuid
+
+import httpx
+import pytest
+from admin_ui import ADMIN, fill, open_admin, submit
+from astropy.utils import iers
+from e2e_support import LANDSCAPE, wait_js
+
+pytestmark = pytest.mark.browser
+
+
+def test_a_station_key_is_shown_once_authenticates_and_is_gone_after(new_context, server_url, api_client,
+                                                                     make_user, test_output):
+    observer, _pw = make_user("observer")
+    observer_id = next(u["id"] for u in api_client.get("/api/v1/users").json() if u["username"] == observer)
+    ctx = new_context(viewport=LANDSCAPE)
+    page = ctx.new_page()
+    open_admin(page, "keys", ADMIN)
+    name = f"pier-{uuid.uuid4().hex[:6]}"
+    page.click("#new-keys")
+    fill(page, "keys", {"name": name, "scope": "read", "user_id": observer_id})
+    page.click("#save-keys")
+    page.wait_for_selector("#key-once")
+    secret = page.input_value("#key-secret")
+    key_id = int(page.get_attribute("#key-once", "data-key-id"))
+    assert "you will not see it again" in page.inner_text("#key-once")
+    page.screenshot(path=str(test_output / "admin-station-key-once.png"), full_page=True)
+
+    # the key is the observer's, read-only: it reads, and it may not write
+    me = httpx.get(f"{server_url}/api/v1/auth/me", headers={"X-API-Key": secret})
+    assert me.status_code == 200 and me.json()["username"] == observer, me.text
+    assert httpx.post(f"{server_url}/api/v1/sites", headers={"X-API-Key": secret},
+                      json={"name": "x", "latitude_deg": 1.0, "longitude_deg": 1.0}).status_code == 403
+    listed = api_client.get("/api/v1/api-keys")
+    assert secret not in listed.text
+    row = next(k for k in listed.json() if k["id"] == key_id)
+    assert row["name"] == name and row["scope"] == "read" and row["user_id"] == observer_id
+    assert row["revoked_at"] is None and secret.startswith(f"sk_{row['prefix']}_")
+
+    # copy puts it on the clipboard
+    ctx.grant_permissions(["clipboard-read", "clipboard-write"])
+    page.click("#key-copy")
+    page.wait_for_selector("#key-copy-status:has-text('Copied')")
+    assert page.evaluate("navigator.clipboard.readText()") == secret
+
+    # once the box is closed (or the page reloaded) the secret is nowhere on the page
+    page.click("#key-done")
+    wait_js(page, "document.getElementById('key-once') === null && document.body.dataset.ready === '1'")
+    assert secret not in page.content()
+    page.reload()
+    page.wait_for_selector("body[data-ready='1'] #list-keys")
+    assert secret not in page.content()
+    tr = f"#list-keys tr[data-id='{key_id}']"
+    assert page.inner_text(f"{tr} td[data-field='scope']") == "Read only"
+    assert page.inner_text(f"{tr} td[data-field='user_id']") == f"{observer} (#{observer_id})"
+
+    # revoke: the first press asks, the second revokes; the key stops working at once
+    page.click(f"{tr} button.revoke")
+    assert page.inner_text(f"{tr} button.revoke").startswith("Revoke now")
+    page.click(f"{tr} button.revoke")
+    page.wait_for_selector(f"{tr}.revoked")
+    assert httpx.get(f"{server_url}/api/v1/auth/me", headers={"X-API-Key": secret}).status_code == 401
+    assert next(k for k in api_client.get("/api/v1/api-keys").json() if k["id"] == key_id)["revoked_at"]
+
+
+def test_a_catalog_uploaded_through_the_page_is_the_catalog_the_api_serves(new_context, api_client, tmp_path):
+    name = f"desk_{uuid.uuid4().hex[:6]}"
+    path = tmp_path / f"{name}.csv"
+    path.write_text("hip,name,ra_deg,dec_deg,mag\n11767,Polaris,37.95456067,89.26410897,1.97\n"
+                    "91262,Vega,279.23473479,38.78368896,0.03\n32349,Sirius,101.28715533,-16.71611586,-1.46\n")
+    page = new_context(viewport=LANDSCAPE).new_page()
+    open_admin(page, "catalogs", ADMIN)
+    page.click("#new-catalogs")
+    page.set_input_files("#f-catalogs-content", str(path))
+    assert page.input_value("#f-catalogs-name") == name  # filled from the file's name
+    assert page.input_value("#f-catalogs-format") == "csv"
+    cat_id = submit(page, "catalogs")
+    cat = api_client.get(f"/api/v1/catalogs/{cat_id}").json()
+    assert (cat["name"], cat["source_format"], cat["n_stars"]) == (name, "csv", 3)
+    stars = api_client.get(f"/api/v1/catalogs/{cat_id}/stars").json()
+    want = [(32349, "Sirius", 101.28715533, -16.71611586, -1.46), (91262, "Vega", 279.23473479, 38.78368896, 0.03),
+            (11767, "Polaris", 37.95456067, 89.26410897, 1.97)]  # brightest first
+    assert [(s["hip"], s["name"]) for s in stars] == [w[:2] for w in want]
+    for s, w in zip(stars, want, strict=True):  # stored in radians: the degrees come back to 1e-12°
+        assert (s["ra_deg"], s["dec_deg"], s["mag"]) == pytest.approx(w[2:], abs=1e-12)
+    assert page.inner_text(f"#list-catalogs tr[data-id='{cat_id}'] td[data-field='n_stars']") == "3"
+    # a bad file: the server names the row and column, at the file field
+    bad = tmp_path / "bad.csv"
+    bad.write_text("hip,name,ra_deg,dec_deg\n1,X,400,10\n")
+    page.click("#new-catalogs")
+    page.set_input_files("#f-catalogs-content", str(bad))
+    page.click("#save-catalogs")
+    page.wait_for_selector("#form-catalogs[data-state='refused']")
+    assert page.inner_text("#f-catalogs-content-err").startswith("File content (")
+
+
+def test_an_iers_upload_and_an_activation_change_the_earth_orientation_in_use(new_context, api_client,
+                                                                             tmp_path, test_output):
+    # the bundled finals2000A table, whole (so every other test's nights stay covered) and
+    # without its first day (another file, the same values)
+    lines = open(iers.IERS_A_FILE).read().splitlines()  # noqa: SIM115
+    first = tmp_path / "finals2000A.data"
+    first.write_text("\n".join(lines) + "\n")
+    second = tmp_path / "finals2000A-b.data"
+    second.write_text("\n".join(lines[1:]) + "\n")
+    page = new_context(viewport=LANDSCAPE).new_page()
+    open_admin(page, "eop", ADMIN)
+    ids = []
+    for path in (first, second):
+        page.click("#new-eop")
+        page.set_input_files("#f-eop-content", str(path))
+        assert page.input_value("#f-eop-filename") == path.name
+        ids.append(submit(page, "eop"))
+        state = api_client.get("/api/v1/eop").json()
+        assert [u["id"] for u in state if u["active"]] == [ids[-1]]
+    row = next(u for u in api_client.get("/api/v1/eop").json() if u["id"] == ids[0])
+    assert row["filename"] == first.name and row["mjd_first"] == float(lines[0][7:15])
+    tr = f"#list-eop tr[data-id='{ids[0]}']"
+    assert page.inner_text(f"{tr} td[data-field='coverage']").startswith("1973-01-02 to ")
+    measured = page.inner_text(f"{tr} td[data-field='measured']")
+    assert measured in row["description"], (measured, row["description"])
+    assert page.locator(f"#list-eop tr[data-id='{ids[1]}'] button.activate").count() == 0  # in use
+    page.click(f"{tr} button.activate")
+    page.wait_for_selector(f"{tr}.active")
+    state = api_client.get("/api/v1/eop").json()
+    assert [u["id"] for u in state if u["active"]] == [ids[0]]
+    assert page.get_attribute("#status-eop", "data-id") == str(ids[0])
+    page.screenshot(path=str(test_output / "admin-eop-tablet.png"), full_page=True)
+    # a file that is not an IERS table: the server's answer, at the file field
+    junk = tmp_path / "junk.data"
+    junk.write_text("not an IERS file\n")
+    page.click("#new-eop")
+    page.set_input_files("#f-eop-content", str(junk))
+    page.click("#save-eop")
+    page.wait_for_selector("#form-eop[data-state='refused']")
+    assert page.inner_text("#f-eop-content-err")
+    assert [u["id"] for u in api_client.get("/api/v1/eop").json() if u["active"]] == [ids[0]]

@@ -162,6 +162,7 @@ def test_a_bad_input_is_caught_in_the_browser_and_the_servers_field_message_show
     for raw in ("supervisor", "observer", "total_station", "phototheodolite", "ingest"):
         assert raw not in text, raw
     assert page.evaluate("window.starcalI18n.missingKeys()") == []
+    assert page.evaluate("window.starcalI18n.untranslatedKeys('zh-CN')") == []
 
 
 def test_roles_an_observer_is_told_not_allowed_and_a_supervisor_sees_no_admin_only_actions(

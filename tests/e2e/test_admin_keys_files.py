@@ -85,7 +85,8 @@ def test_a_catalog_uploaded_through_the_page_is_the_catalog_the_api_serves(new_c
     cat = api_client.get(f"/api/v1/catalogs/{cat_id}").json()
     assert (cat["name"], cat["source_format"], cat["n_stars"]) == (name, "csv", 3)
     stars = api_client.get(f"/api/v1/catalogs/{cat_id}/stars").json()
-    want = [(32349, "Sirius", 101.28715533, -16.71611586, -1.46), (91262, "Vega", 279.23473479, 38.78368896, 0.03),
+    want = [(32349, "Sirius", 101.28715533, -16.71611586, -1.46),
+            (91262, "Vega", 279.23473479, 38.78368896, 0.03),
             (11767, "Polaris", 37.95456067, 89.26410897, 1.97)]  # brightest first
     assert [(s["hip"], s["name"]) for s in stars] == [w[:2] for w in want]
     for s, w in zip(stars, want, strict=True):  # stored in radians: the degrees come back to 1e-12°

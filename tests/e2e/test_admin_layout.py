@@ -17,7 +17,8 @@ SECTIONS = [("instruments", "instruments"), ("sites", "sites"), ("base-points", 
             ("campaigns", "campaigns"), ("users", "users"), ("keys", "keys"), ("catalogs", "catalogs"),
             ("eop", "eop")]
 SMALL = """[...document.querySelectorAll("button, select, input, textarea, a[href]")]
-  .filter((e) => { const r = e.getBoundingClientRect(); return r.width > 0 && r.height > 0 && r.height < 44; })
+  .filter((e) => { const r = e.getBoundingClientRect();
+                   return r.width > 0 && r.height > 0 && r.height < 44; })
   .map((e) => `${e.id || e.textContent.trim().slice(0, 30)}: ${e.getBoundingClientRect().height}px`)"""
 #: test_night_mode.py's limits (of 255)
 MAX_GREEN_BLUE = 40

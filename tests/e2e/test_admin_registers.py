@@ -67,7 +67,8 @@ def test_admin_creates_every_register_record_and_the_api_returns_it(new_context,
 
     go(page, "campaigns")
     campaign = {"name": f"Winter {tag}", "observer_id": observer_id, "instrument_id": ins_id,
-                "base_point_id": bp_id, "starts_on": "2026-12-01", "ends_on": "2027-01-31", "notes": "pre/post"}
+                "base_point_id": bp_id, "starts_on": "2026-12-01", "ends_on": "2027-01-31",
+                "notes": "pre/post"}
     camp_id = create(page, "campaigns", campaign)
     got = _get(api_client, f"/api/v1/campaigns/{camp_id}")
     assert {k: got[k] for k in campaign} == campaign
@@ -76,7 +77,8 @@ def test_admin_creates_every_register_record_and_the_api_returns_it(new_context,
     fill(page, "campaigns", {"base_point_id": "", "ends_on": "2027-02-15"})
     assert submit(page, "campaigns") == camp_id
     got = _get(api_client, f"/api/v1/campaigns/{camp_id}")
-    assert got["base_point_id"] is None and got["ends_on"] == "2027-02-15" and got["observer_id"] == observer_id
+    assert got["base_point_id"] is None and got["ends_on"] == "2027-02-15"
+    assert got["observer_id"] == observer_id
 
     go(page, "users")
     user = {"username": f"lead-{tag}", "full_name": "Li Wei", "role": "supervisor"}
@@ -84,7 +86,8 @@ def test_admin_creates_every_register_record_and_the_api_returns_it(new_context,
     user_id = create(page, "users", {**user, "password": password})
     got = next(u for u in _get(api_client, "/api/v1/users") if u["id"] == user_id)
     assert {k: got[k] for k in user} == user and got["active"] is True
-    r = httpx.post(f"{server_url}/api/v1/auth/token", data={"username": user["username"], "password": password})
+    r = httpx.post(f"{server_url}/api/v1/auth/token",
+                   data={"username": user["username"], "password": password})
     assert r.status_code == 200, r.text
     page.screenshot(path=str(test_output / "admin-users-tablet.png"), full_page=True)
     # reset the password (PATCH password only): the new one signs in, the old one no longer
@@ -110,7 +113,8 @@ def test_admin_creates_every_register_record_and_the_api_returns_it(new_context,
     fill(page, "sites", {"height_m": "101", "approximate": False})
     submit(page, "sites")
     got = _get(api_client, f"/api/v1/sites/{site_id}")
-    assert got["height_m"] == 101.0 and got["approximate"] is False and got["latitude_deg"] == site["latitude_deg"]
+    assert got["height_m"] == 101.0 and got["approximate"] is False
+    assert got["latitude_deg"] == site["latitude_deg"] and got["notes"] == site["notes"]
 
 
 def test_a_bad_input_is_caught_in_the_browser_and_the_servers_field_message_shows_in_chinese(

@@ -45,6 +45,16 @@ def test_admin_creates_every_register_record_and_the_api_returns_it(new_context,
     assert row.locator("td[data-field='kind']").inner_text() == "Total station"
     assert "null" not in page.inner_text("#admin-section")
     page.screenshot(path=str(test_output / "admin-instruments-tablet.png"), full_page=True)
+    # an edit: a limit emptied is cleared (null), the grade and the camera's plate scale change
+    page.click(f"#list-instruments button.edit[data-id='{ins_id}']")
+    assert page.input_value("#f-instruments-camera-rotation_deg") == "-12.75"  # the stored values
+    fill(page, "instruments", {"arc_sigma_max_arcsec": "", "pe_grade": 2,
+                               "camera.plate_scale_arcsec_per_px": "2.5"})
+    assert submit(page, "instruments") == ins_id
+    got = _get(api_client, f"/api/v1/instruments/{ins_id}")
+    assert got["arc_sigma_max_arcsec"] is None and got["pe_grade"] == 2
+    assert got["camera"] == {**camera, "plate_scale_arcsec_per_px": 2.5}
+    assert got["arc_pointing_error_max_arcsec"] == 4.5 and got["model"] == "TM50"
 
     go(page, "sites")
     site = {"name": f"Sheshan {tag}", "latitude_deg": 31.0962, "longitude_deg": 121.1869, "height_m": 99.5,

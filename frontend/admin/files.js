@@ -14,6 +14,7 @@ export function plainName(fileName) {
 }
 
 function table(id, headers, rows) {
+  if (!rows.length) return el("p", { class: "muted", id }, t("admin.none"));
   return el("div", { class: "scroll" }, el("table", { id }, el("thead", {}, el("tr", {}, headers.map((h) => el("th", {}, t(h))))),
     el("tbody", {}, rows)));
 }

@@ -193,11 +193,39 @@ def frame(tag: str, k: int) -> dict:
             "temperature_c": 5.0, "pressure_hpa": 990.0, "client_id": f"{tag}-{k}"}
 
 
+def db_backend_cpu_s(url: str, application_name: str) -> float:
+    """CPU seconds of the PostgreSQL backends serving ``application_name`` (this machine's
+    /proc: the database runs here), 0 on SQLite (in the server's own process)."""
+    if not url.startswith("postgresql"):
+        return 0.0
+    from sqlalchemy import create_engine, text
+
+    engine = create_engine(url)
+    try:
+        with engine.connect() as conn:
+            pids = conn.execute(text("SELECT pid FROM pg_stat_activity WHERE application_name = :a"),
+                                {"a": application_name}).scalars().all()
+    finally:
+        engine.dispose()
+    return sum(cpu_s(pid) for pid in pids)
+
+
+def with_application_name(url: str, name: str) -> str:
+    from sqlalchemy.engine import make_url
+
+    if not url.startswith("postgresql"):
+        return url
+    return make_url(url).update_query_dict({"application_name": name}).render_as_string(hide_password=False)
+
+
 def run_frames(kind: str, n: int, batch: int) -> dict:
-    """Frames/s in batches of ``batch``, of 100 (the naive rate), and through the spool."""
+    """Frames/s in batches of ``batch``, of 100 (the naive rate), and through the spool;
+    CPU per frame of the server, of its database backends and of this client."""
     from starcal.client import Station
 
-    with tempfile.TemporaryDirectory() as tmp, scratch_database(kind, Path(tmp)) as url:
+    app_name = f"starcal-bench-{os.getpid()}"
+    with tempfile.TemporaryDirectory() as tmp, scratch_database(kind, Path(tmp)) as scratch_url:
+        url = with_application_name(scratch_url, app_name)
         proc, base = start_server(url, Path(tmp) / "data")
         try:
             token = httpx.post(f"{base}/api/v1/auth/token",
@@ -211,15 +239,19 @@ def run_frames(kind: str, n: int, batch: int) -> dict:
                 for label, size, count in (("big", batch, n), ("naive", 100, max(n // 10, 1000))):
                     sid = new_session(http, base, f"frames {label}")
                     rows = [frame(label, k) for k in range(count)]
-                    cpu0, t0 = cpu_s(proc.pid), time.perf_counter()
+                    cpu0, db0 = cpu_s(proc.pid), db_backend_cpu_s(url, app_name)
+                    me0, t0 = time.process_time(), time.perf_counter()
                     for start in range(0, count, size):
                         r = http.post(f"{base}/api/v1/sessions/{sid}/sightings",
                                       json=rows[start:start + size])
                         assert r.status_code == 201, r.text
                     wall, cpu = time.perf_counter() - t0, cpu_s(proc.pid) - cpu0
+                    me = time.process_time() - me0
+                    db_cpu = db_backend_cpu_s(url, app_name) - db0
                     stored = http.get(f"{base}/api/v1/sessions/{sid}").json()["n_sightings"]
                     assert stored == count, (stored, count)
-                    rates[label] = (count / wall, count / cpu if cpu > 0 else float("nan"))
+                    rates[label] = (count / wall, count / cpu if cpu > 0 else float("nan"),
+                                    1e6 * cpu / count, 1e6 * db_cpu / count, 1e6 * me / count)
                 user = http.post(f"{base}/api/v1/users", json={
                     "username": "station", "password": "station-pass-1", "role": "observer"}).json()
                 key = http.post(f"{base}/api/v1/api-keys", json={"name": "bench",
@@ -243,6 +275,8 @@ def run_frames(kind: str, n: int, batch: int) -> dict:
                 proc.kill()
     return {"engine": kind, "frames": n, "batch": batch,
             "frames_per_s": rates["big"][0], "frames_per_server_cpu_s": rates["big"][1],
+            "server_cpu_us_per_frame": rates["big"][2], "db_cpu_us_per_frame": rates["big"][3],
+            "client_cpu_us_per_frame": rates["big"][4],
             "naive_batch100_frames_per_s": rates["naive"][0], "ratio": rates["big"][0] / rates["naive"][0],
             "spool_add_frames_per_s": n / spooled, "through_spool_frames_per_s": n / spool_wall}
 
@@ -256,10 +290,13 @@ def main_frames(args) -> int:
         results.append(run_frames(kind, args.n, args.batch))
     print(f"frames in batches of {args.batch} (goals: >= 20000/s PostgreSQL, >= 10000/s SQLite); "
           f"load average {os.getloadavg()[0]:.1f}")
-    print(f"{'engine':<11} {'frames/s':>9} {'/cpu-s':>8} {'batch100/s':>11} {'ratio':>6} "
-          f"{'spool add/s':>12} {'via spool/s':>12}")
+    print("CPU µs per frame: of the server process, of its PostgreSQL backends, of this client")
+    print(f"{'engine':<11} {'frames/s':>9} {'/cpu-s':>8} {'µs srv':>7} {'µs db':>6} {'µs cli':>7} "
+          f"{'batch100/s':>11} {'ratio':>6} {'spool add/s':>12} {'via spool/s':>12}")
     for r in results:
         print(f"{r['engine']:<11} {r['frames_per_s']:>9.0f} {r['frames_per_server_cpu_s']:>8.0f} "
+              f"{r['server_cpu_us_per_frame']:>7.1f} {r['db_cpu_us_per_frame']:>6.1f} "
+              f"{r['client_cpu_us_per_frame']:>7.1f} "
               f"{r['naive_batch100_frames_per_s']:>11.0f} {r['ratio']:>6.2f} "
               f"{r['spool_add_frames_per_s']:>12.0f} {r['through_spool_frames_per_s']:>12.0f}")
     print(json.dumps(results))

@@ -12,7 +12,7 @@ from operator import attrgetter, itemgetter
 from typing import Any
 
 import orjson
-from sqlalchemy import JSON, Boolean, String, cast, func, insert, literal, select, text
+from sqlalchemy import JSON, Boolean, Float, Integer, String, cast, func, insert, literal, select, text
 from sqlalchemy.orm import Session
 
 from . import models as m
@@ -45,7 +45,8 @@ def add_sightings(db: Session, actor: Any, session: m.ObservationSession,
     again: its stored row comes back with ``stored_now`` False. New rows come back as dicts
     of the columns, stored ones as :class:`~starcal.db.models.Sighting`.
 
-    PostgreSQL: one ``INSERT ... ON CONFLICT (session_id, client_id) DO NOTHING`` decides by
+    PostgreSQL: binary COPY into a temporary table, then one ``INSERT ... SELECT ... ON
+    CONFLICT (session_id, client_id) DO NOTHING`` decides by
     the unique index itself, so no lookup plan depends on the table's statistics, and a
     concurrent request storing the same ``client_id`` is waited for, not failed. SQLite
     (one writer at a time) looks the client_ids up first. The caller retries the
@@ -60,22 +61,28 @@ def add_sightings(db: Session, actor: Any, session: m.ObservationSession,
     rows: list[dict] = []  # one per sighting to store: the first of each client_id
     slots: list[tuple[int, bool]] = []  # per item: (its row, whether it is the first)
     first: dict[str, int] = {}
-    included = (user_id, now, False, None, None, None)  # created_by_id .. excluded_at
+    session_id = session.id
     for s, raw in items:
-        if s.client_id and s.client_id in first:
-            slots.append((first[s.client_id], False))
-            continue
-        if s.client_id:
-            first[s.client_id] = len(rows)
+        cid, target, utc, az, el, temp, pres, rh, wl, face, group, pair = _sighting_values(s)
+        if cid:
+            if cid in first:
+                slots.append((first[cid], False))
+                continue
+            first[cid] = len(rows)
         slots.append((len(rows), True))
-        row = dict(zip(_ROW_KEYS, (None, session.id, *_sighting_values(s), raw, *(
-            (user_id, now, True, s.exclusion_reason, user_id, now) if s.excluded else included)),
-            strict=True))
-        rows.append(row)
+        ex = s.excluded
+        # a dict display (one opcode for the keys), in _ROW_KEYS order
+        rows.append({"id": None, "session_id": session_id, "client_id": cid, "target": target,
+                     "utc": utc, "azimuth_deg": az, "elevation_deg": el, "temperature_c": temp,
+                     "pressure_hpa": pres, "relative_humidity": rh, "wavelength_um": wl,
+                     "face": face, "group_label": group, "pair_label": pair, "raw": raw,
+                     "created_by_id": user_id, "created_at": now, "excluded": ex,
+                     "exclusion_reason": s.exclusion_reason if ex else None,
+                     "excluded_by_id": user_id if ex else None, "excluded_at": now if ex else None})
     conn = db.connection()  # Core bulk inserts: no ORM bookkeeping for thousands of rows
     table = m.Sighting.__table__
     if conn.dialect.name == "postgresql":
-        inserted = _insert_json(conn, table, rows, assign_ids=True,
+        inserted = _insert_copy(conn, table, rows,
                                 suffix=" ON CONFLICT (session_id, client_id) DO NOTHING RETURNING id")
         skipped = [r["client_id"] for r in rows if r["id"] not in inserted]
         stored = _stored_by_client_id(db, session.id, skipped)
@@ -176,37 +183,81 @@ def _insert_sqlite(conn: Any, table: Any, rows: list[dict]) -> None:
                          [values(row) for row in rows])
 
 
-def _insert_json(conn: Any, table: Any, rows: list[dict], assign_ids: bool = False,
-                 suffix: str = "") -> set[int]:
-    """PostgreSQL bulk insert: one ``INSERT ... SELECT FROM json_populate_recordset`` whose
-    only parameter is the rows as one JSON text (encoded by orjson in one pass, parsed by the
-    server: no per-value adaptation in Python, and a short statement psycopg need not
-    re-parse). Instants are written as UTC ISO 8601 (an instant in another zone is converted
-    first: the server drops the offset on a ``timestamp`` column). ``assign_ids``: take ids
-    from the sequence first and set ``row["id"]``; ``suffix`` (e.g. ``ON CONFLICT ...
-    RETURNING id``) ends the statement. Returns the ids the statement returned."""
+def _copy_type(kind: Any) -> str:
+    """The binary COPY type a column's value is sent as (JSON goes as its text)."""
+    if isinstance(kind, UTCDateTime):
+        return "timestamp"
+    if isinstance(kind, Boolean):
+        return "bool"
+    if isinstance(kind, Float):
+        return "float8"
+    if isinstance(kind, Integer):
+        return "int4"
+    return "text"  # String, Text, JSON (encoded here): the same bytes as text on the wire
+
+
+def _naive_utc(v: datetime | None) -> datetime | None:
+    """An instant as a ``timestamp`` column holds it: naive UTC."""
+    if v is None:
+        return None
+    return (v if v.tzinfo is UTC else v.astimezone(UTC)).replace(tzinfo=None)
+
+
+def _insert_copy(conn: Any, table: Any, rows: list[dict], suffix: str = "") -> set[int]:
+    """PostgreSQL bulk insert: ids from the table's sequence (one statement, set as
+    ``row["id"]``), the rows by binary ``COPY`` into a temporary table, then one ``INSERT ...
+    SELECT`` into ``table`` ending in ``suffix`` (e.g. ``ON CONFLICT ... RETURNING id``).
+
+    Binary COPY sends each value in the server's own format (float8 bit for bit, instants as
+    naive UTC): the server parses no text but the ``raw`` JSON (orjson-encoded), where the
+    former one-JSON-parameter insert spent a third of its time in the JSON parser. Constraints
+    (the unique index deciding ON CONFLICT, the foreign keys) apply at the final INSERT,
+    exactly as before. The temporary table is dropped at once (and ON COMMIT DROP when the
+    transaction fails first), so a second call in one transaction finds no leftover.
+    Returns the ids the statement returned."""
     if not rows:
         return set()
-    if assign_ids:
-        ids = conn.execute(text("SELECT nextval(CAST(:seq AS regclass)) FROM generate_series(1, :n)"),
-                           {"seq": _serial_sequence(conn, table.name), "n": len(rows)}).scalars().all()
-        for row, new_id in zip(rows, ids, strict=True):
-            row["id"] = new_id
+    sequence = _serial_sequence(conn, table.name)
+    cursor = conn.connection.driver_connection.cursor()  # the session's own transaction
+    try:
+        return _copy_rows(cursor, sequence, table, rows, suffix)
+    finally:
+        cursor.close()
+
+
+def _copy_rows(cursor: Any, sequence: str, table: Any, rows: list[dict], suffix: str) -> set[int]:
+    cursor.execute("SELECT nextval(%s::regclass) FROM generate_series(1, %s)", (sequence, len(rows)))
+    for row, (new_id,) in zip(rows, cursor.fetchall(), strict=True):
+        row["id"] = new_id
     names = [c.name for c in table.columns if c.name in rows[0]]
-    times = [name for name in names if isinstance(table.c[name].type, UTCDateTime)]
-    if names != list(rows[0]):
-        rows = [{name: row[name] for name in names} for row in rows]
-    for i, row in enumerate(rows):
-        for name in times:
-            v = row[name]
-            if v is not None and v.tzinfo is not UTC:
-                row = rows[i] = {**row, name: v.astimezone(UTC)}
-    payload = orjson.dumps(rows).decode()
+    convert: list[tuple[int, Any]] = []
+    for i, name in enumerate(names):
+        kind = table.c[name].type
+        if isinstance(kind, UTCDateTime):
+            convert.append((i, _naive_utc))
+        elif isinstance(kind, JSON):
+            convert.append((i, lambda v: None if v is None else _json_text(v)))
+    getter = itemgetter(*names)
     cols = ", ".join(f'"{name}"' for name in names)
-    result = conn.execute(text(f'INSERT INTO "{table.name}" ({cols}) SELECT {cols} FROM '
-                               f'json_populate_recordset(NULL::"{table.name}", CAST(:rows AS json))'
-                               f"{suffix}"), {"rows": payload})
-    return set(result.scalars().all()) if "RETURNING" in suffix else set()
+    staging = f'"starcal_{table.name}_in"'
+    cursor.execute(f'CREATE TEMPORARY TABLE {staging} (LIKE "{table.name}") ON COMMIT DROP')
+    cache: dict[Any, Any] = {}  # created_at, excluded_at: one instant per batch
+    with cursor.copy(f"COPY {staging} ({cols}) FROM STDIN (FORMAT BINARY)") as copy:
+        copy.set_types([_copy_type(table.c[name].type) for name in names])
+        for row in rows:
+            out = list(getter(row))
+            for i, f in convert:
+                v = out[i]
+                if isinstance(v, datetime):
+                    t = cache.get(v)
+                    out[i] = t if t is not None else cache.setdefault(v, f(v))
+                else:
+                    out[i] = f(v)
+            copy.write_row(out)
+    cursor.execute(f'INSERT INTO "{table.name}" ({cols}) SELECT {cols} FROM {staging}{suffix}')
+    inserted = {r[0] for r in cursor.fetchall()} if "RETURNING" in suffix else set()
+    cursor.execute(f"DROP TABLE {staging}")
+    return inserted
 
 
 def _serial_sequence(conn: Any, table: str) -> str:

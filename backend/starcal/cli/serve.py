@@ -103,7 +103,17 @@ def app_factory():
 
     settings = get_settings()
     configure_logging(settings.log_format, settings.log_level)
-    return create_app(settings)
+    return frozen(create_app(settings))
+
+
+def frozen(app):
+    """``app``, after ``gc.freeze()``: what start-up built (modules, the app) lives as long as
+    the process, and left in the collector's oldest generation it is walked by every full
+    collection, ~150 ms each, several per 10,000-frame batch (docs/station_software.md)."""
+    import gc
+
+    gc.freeze()
+    return app
 
 
 def run(args: argparse.Namespace) -> int:
@@ -152,5 +162,5 @@ def run(args: argparse.Namespace) -> int:
     if args.workers > 1:  # each worker builds the app from the same environment
         uvicorn.run("starcal.cli.serve:app_factory", factory=True, workers=args.workers, **common)
     else:
-        uvicorn.run(create_app(settings), **common)
+        uvicorn.run(frozen(create_app(settings)), **common)
     return 0

@@ -132,12 +132,15 @@ def _entries(night, units, pairs, ev, bad_units, ori: Orientation | None, fit: R
         mine = np.flatnonzero(_uses(pairs, u))
         res = ev["diff"][mine] - delta
         worst = float(res[int(np.argmax(np.abs(res)))]) if mine.size else float("nan")
-        members = sorted({int(night.doc_index[units.first[u]]), int(night.doc_index[units.second[u]])})
+        members = night.frames([units.first[u], units.second[u]])  # a burst: all its frames
         target = str(night.r.targets[units.first[u]])
         is_ref = bool(units.is_ref[u])
         ident = ids.get(u)
         reason = _reason(target, is_ref, why, u, ori, set(mine.tolist()), fit, k, ident, mode,
                          [int(night.doc_index[units.first[pairs.star[j]]]) for j in mine])
+        burst = night.doc.sightings[int(night.r.index[units.first[u]])].burst
+        if burst is not None and len(members) > 1:
+            reason = f"burst {burst!r} ({len(members)} frames, rejected as one): {reason}"
         for m in members:
             out.append({"index": m, "target": target, "residual_arcsec": worst, "reason": reason,
                         "identified_as": ident})
@@ -183,7 +186,7 @@ def _identify(night, units, pairs: Pairs, ev, bad: list[int], ori: Orientation, 
                          offset + np.radians(SEARCH_MARGIN_DEG))
     same = catalog.hip[star] == r.stars.hip[first[reading]]
     reading, star = reading[~same], star[~same]
-    utc = r.utc[np.stack([first, second], axis=1)]
+    utc = night.utc[np.stack([first, second], axis=1)]  # a burst at its mean instant
     cand = candidate_places(catalog, reading, star, utc, site, eop_override, eop_dir)
     if not len(cand):
         return {}

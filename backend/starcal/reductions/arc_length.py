@@ -164,11 +164,69 @@ class _Night:
         self.ra = self.dec = None  # classic: apparent places of date
         self.latitude_rad = None
         self.doc_index = np.array([doc.source_index(int(i)) for i in r.index])
+        self.utc = r.utc  # per reading; a burst's reading is at its mean instant (collapse_bursts)
+        self.members: dict[int, np.ndarray] = {}  # burst reading → the positions of its frames
+
+    def frames(self, positions) -> list[int]:
+        """Document indices of the readings at ``positions``, every frame of a burst."""
+        out: set[int] = set()
+        for p in np.atleast_1d(positions):
+            out.update(int(self.doc_index[q]) for q in self.members.get(int(p), (int(p),)))
+        return sorted(out)
+
+    def collapse_bursts(self) -> None:
+        """Each burst (its frames left after :mod:`.bursts` screened them) becomes one reading:
+        the mean direction of its frames (unit vectors), at the mean of their instants, and
+        the theory (compensated: the star's place at each frame's own instant; classic: its
+        place of date) averaged over the same frames the same way, so the star's motion
+        during the burst is in both and d − K is exact to first order in the instrument's
+        error, like the face mean (:mod:`.faces`). The burst's first frame holds the mean;
+        its other frames leave the time order, so pairs, faces and blunders are by burst."""
+        labels = [self.doc.sightings[i].burst for i in self.r.index]
+        groups: dict[str, list[int]] = {}
+        for pos, label in enumerate(labels):
+            if label is not None:
+                groups.setdefault(label, []).append(pos)
+        groups = {k: v for k, v in groups.items() if len(v) > 1}
+        if not groups:
+            return
+        pairs = [("az", "el"), ("theory_az", "theory_el"), ("ra", "dec")]
+        for lon_name, lat_name in pairs:
+            if getattr(self, lon_name) is not None:
+                setattr(self, lon_name, np.array(getattr(self, lon_name), dtype=float))
+                setattr(self, lat_name, np.array(getattr(self, lat_name), dtype=float))
+        self.t_s = np.array(self.t_s, dtype=float)
+        drop = np.zeros(len(self.r.index), dtype=bool)
+        reps, rep_t = [], []
+        for pos_list in groups.values():
+            pos = np.array(pos_list, dtype=int)
+            rep = int(pos[0])
+            for lon_name, lat_name in pairs:
+                lon, lat = getattr(self, lon_name), getattr(self, lat_name)
+                if lon is not None:
+                    lon[rep], lat[rep] = _mean_direction(lon[pos], lat[pos])
+            self.t_s[rep] = float(np.mean(self.t_s[pos]))
+            self.members[rep] = pos
+            drop[pos[1:]] = True
+            reps.append(rep)
+            rep_t.append(self.t_s[rep])
+        if self.utc is not None:
+            self.utc = self.utc.copy()
+            self.utc[reps] = self.r.utc[0] + TimeDelta(np.array(rep_t), format="sec")
+        keep = np.flatnonzero(~drop)
+        self.order = keep[np.argsort(self.t_s[keep], kind="stable")] if self.has_time else keep
 
     def units(self, only_face: str | None = None):
         return build_units(self.order, self.key, self.is_ref, self.t_s, self.faces, self.labels, self.az,
                            self.doc_index, combine=only_face is None,
                            window_s=self.opts["face_window_s"], only_face=only_face)
+
+
+def _mean_direction(lon_rad: np.ndarray, lat_rad: np.ndarray) -> tuple[float, float]:
+    """The normalised mean of unit vectors (no azimuth wrap, exact at the zenith too)."""
+    c = np.cos(lat_rad)
+    x, y, z = np.mean(c * np.cos(lon_rad)), np.mean(c * np.sin(lon_rad)), np.mean(np.sin(lat_rad))
+    return float(np.arctan2(y, x) % (2 * np.pi)), float(np.arctan2(z, np.hypot(x, y)))
 
 
 def _ends(units, pairs: Pairs, lon, lat):
@@ -229,13 +287,12 @@ def _opt_bool(x) -> bool | None:
 def pair_rows(night: _Night, units, pairs: Pairs, ev: dict) -> list[dict]:
     t0 = night.r.utc[0] if night.has_time else None
     p_utc, s_utc = _iso(t0, ev["t_p"]), _iso(t0, ev["t_s"])
-    doc_index = night.doc_index
     ends_deg = [np.degrees(x) for x in ev["ends"]]
     rows = []
     for j in range(len(pairs)):
         s, b, a = pairs.star[j], pairs.ref_before[j], pairs.ref_after[j]
         members = sorted({int(units.first[s]), int(units.second[s])})
-        refs = sorted({int(units.first[u]) for u in (b, a)} | {int(units.second[u]) for u in (b, a)})
+        refs = [units.first[b], units.second[b], units.first[a], units.second[a]]
         rows.append({
             "target": str(night.r.stars.label[members[0]] or night.r.targets[members[0]]),
             "polaris_utc": p_utc[j],
@@ -257,8 +314,8 @@ def pair_rows(night: _Night, units, pairs: Pairs, ev: dict) -> list[dict]:
             "polaris_elevation_deg": float(ends_deg[1][j]),
             "star_azimuth_deg": float(ends_deg[2][j] % 360.0),
             "star_elevation_deg": float(ends_deg[3][j]),
-            "star_sightings": [int(doc_index[m]) for m in members],
-            "polaris_sightings": [int(doc_index[m]) for m in refs],
+            "star_sightings": night.frames(members),
+            "polaris_sightings": night.frames(refs),
         })
     return rows
 
@@ -318,6 +375,7 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
         utc = r.utc if r.utc is not None else _epoch(opts) + TimeDelta(np.zeros(len(r.index)), format="sec")
         night.ra, night.dec, eo = apparent_places(r.stars, utc, r.eo)
         r.eo = eo
+    night.collapse_bursts()  # frame bursts: one reading each, pairs and blunders by burst
     units = night.units()
     every = pair_units(units, opts["pairing"], opts["bracket_max_s"], _unit_field(night, units))
     ev_every = evaluate(night, units, every, mode)

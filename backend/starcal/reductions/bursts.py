@@ -51,8 +51,10 @@ def _group_median(g: np.ndarray, v: np.ndarray, n_groups: int) -> np.ndarray:
 
 
 def screen(labels: list[str], targets: list[str], az_deg: np.ndarray, el_deg: np.ndarray,
-           t_s: np.ndarray | None, sightings: list[int]) -> tuple[np.ndarray, list[dict]]:
-    """(keep mask, one summary per burst) for frames all carrying a burst label."""
+           t_s: np.ndarray | None, sightings: list[int],
+           faces: list[str] | None = None) -> tuple[np.ndarray, list[dict]]:
+    """(keep mask, one summary per burst) for frames all carrying a burst label; a burst is
+    one star on one face (``faces``, default all L)."""
     names, g = np.unique(np.array(labels, dtype=object), return_inverse=True)
     k = len(names)
     first = np.zeros(k, dtype=int)
@@ -61,6 +63,10 @@ def screen(labels: list[str], targets: list[str], az_deg: np.ndarray, el_deg: np
         if targets[i] != targets[first[g[i]]]:
             raise InputError(f"burst {names[g[i]]!r} mixes {targets[first[g[i]]]!r} and {targets[i]!r}: "
                              "a burst is the frames of one star", f"sightings[{sightings[i]}].burst")
+        if faces is not None and faces[i] != faces[first[g[i]]]:
+            raise InputError(f"burst {names[g[i]]!r} mixes face {faces[first[g[i]]]} and face {faces[i]}: "
+                             "a burst is the frames of one star on one face (give each face its own "
+                             "burst label)", f"sightings[{sightings[i]}].face")
     daz = (az_deg - az_deg[first][g] + 180.0) % 360.0 - 180.0
     de = el_deg - el_deg[first][g]
     x, y = daz * np.cos(np.radians(el_deg)) * 3600.0, de * 3600.0
@@ -114,7 +120,8 @@ def screen_document(doc: Document, rows: list[SightingIn], index: np.ndarray,
         t0 = min(s.utc for s in sub)
         t_s = np.array([(s.utc - t0).total_seconds() for s in sub])
     keep_sub, summary = screen([s.burst for s in sub], [s.target for s in sub], az_deg[sel],
-                               el_deg[sel], t_s, [int(index[i]) for i in sel])
+                               el_deg[sel], t_s, [int(index[i]) for i in sel],
+                               [s.face or "L" for s in sub])
     keep = np.ones(len(rows), dtype=bool)
     keep[sel] = keep_sub
     block = {"bursts": summary, "frames_rejected": int((~keep).sum()),

@@ -398,8 +398,9 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
         p["rejected"] = True
         p["reason"] = next((why[i] for i in p["star_sightings"] + p["polaris_sightings"] if i in why), None)
     if scr.entries:
-        named = sorted({f"{e['index']} ({e['target']})" for e in scr.entries})
-        warnings.append(f"{len(named)} sighting(s) rejected as wrong stars or blunders: "
+        named = _named(night, scr.entries)
+        n_bad = len({e["index"] for e in scr.entries})
+        warnings.append(f"{n_bad} sighting(s) rejected as wrong stars or blunders: "
                         f"{', '.join(named)}; {len(rejected_rows)} pair(s) left out of Δ and σ (see "
                         "'rejected' for what each reading fits)")
     if len(rejected_rows) * 5 > len(every):
@@ -448,6 +449,24 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
     if skipped:
         report["skipped"] = skipped
     return report
+
+
+def _named(night: _Night, entries: list[dict]) -> list[str]:
+    """The rejected sightings for the warning: "12 (Vega)", a burst as one item."""
+    burst_of = {int(night.doc_index[p]): night.doc.sightings[int(i)].burst
+                for p, i in enumerate(night.r.index)}
+    bursts: dict[str, list[dict]] = {}
+    out = set()
+    for e in entries:
+        label = burst_of.get(e["index"])
+        if label is None:
+            out.add(f"{e['index']} ({e['target']})")
+        else:
+            bursts.setdefault(label, []).append(e)
+    for label, es in bursts.items():
+        idx = sorted(e["index"] for e in es)
+        out.add(f"burst {label!r} ({es[0]['target']}: {len(idx)} frames, sightings {idx[0]}..{idx[-1]})")
+    return sorted(out)
 
 
 def _end_factors(night: _Night, units, pairs: Pairs) -> dict:

@@ -62,7 +62,7 @@ def start_server(url: str, data_dir: Path, workers: int = 1) -> tuple[subprocess
     deadline = time.monotonic() + 120
     while time.monotonic() < deadline:
         if proc.poll() is not None:
-            raise RuntimeError(f"starcal serve exited: {proc.stderr.read()}")
+            raise RuntimeError(f"starcal serve exited: {proc.stderr.read() if proc.stderr else ''}")
         try:
             if httpx.get(f"{base}/api/v1/health", timeout=1).status_code == 200:
                 return proc, base

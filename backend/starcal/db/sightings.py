@@ -97,8 +97,9 @@ def add_sightings(db: Session, actor: Any, session: m.ObservationSession,
                  "api_key_id": getattr(actor, "api_key_id", None), "action": "create",
                  "entity": "sightings", "entity_id": new_ids[0], "before": None,
                  "after": {"session_id": session.id, "count": len(new_ids), "ids": new_ids}}
-        conn.execute(insert(m.AuditEntry.__table__), [entry])
-    out = []
+        audit_table: Any = m.AuditEntry.__table__
+        conn.execute(insert(audit_table), [entry])
+    out: list[tuple[Any, bool]] = []
     for i, is_first in slots:
         row = rows[i]
         if row["id"] in inserted:
@@ -123,7 +124,8 @@ def _stored_by_client_id(db: Session, session_id: int, client_ids: list[str]) ->
                                                  sighting.c.client_id.in_(given))).all()
     if not ids:
         return {}
-    return {row.client_id: row for row in db.scalars(select(m.Sighting).where(m.Sighting.id.in_(ids)))}
+    return {str(row.client_id): row
+            for row in db.scalars(select(m.Sighting).where(m.Sighting.id.in_(ids)))}
 
 
 def _json_text(value: Any) -> str:
@@ -153,7 +155,7 @@ def _insert_sqlite(conn: Any, table: Any, rows: list[dict]) -> None:
     for new_id, row in enumerate(rows, first + 1):
         row["id"] = new_id
     names = [c.name for c in table.columns if c.name in rows[0]]
-    convert = []
+    convert: list[tuple[int, Any]] = []
     for i, name in enumerate(names):
         kind = table.c[name].type
         if isinstance(kind, UTCDateTime):

@@ -64,11 +64,11 @@ def subset(pairs: Pairs, mask: np.ndarray) -> Pairs:
                  [pairs.kind[i] for i in idx])
 
 
-def _uses(pairs: Pairs, unit: int) -> np.ndarray:
+def _uses(pairs: Pairs, unit: int | np.ndarray) -> np.ndarray:
     """Pairs whose arc depends on ``unit`` (as the star or as a Polaris end with weight > 0)."""
-    unit = np.asarray(unit)[..., None]  # one unit → (pairs,); M units → (M, pairs)
-    return ((pairs.star == unit) | ((pairs.ref_before == unit) & (pairs.weight < 1.0))
-            | ((pairs.ref_after == unit) & (pairs.weight > 0.0)))
+    u = np.asarray(unit)[..., None]  # one unit → (pairs,); M units → (M, pairs)
+    return ((pairs.star == u) | ((pairs.ref_before == u) & (pairs.weight < 1.0))
+            | ((pairs.ref_after == u) & (pairs.weight > 0.0)))
 
 
 def rule_text(k: float) -> str:
@@ -89,8 +89,8 @@ def screen(night, units, pairs: Pairs, ev: dict, mode: str, k: float, factors: d
     meas = units.combine(night.az, night.el)
     ori = None
     if mode == "compensated":
-        theo = units.combine(night.theory_az, night.theory_el)
-        ori = orient(*meas, *theo, units.key, np.radians(ORIENT_LIMIT_DEG))
+        theo_az, theo_el = units.combine(night.theory_az, night.theory_el)
+        ori = orient(meas[0], meas[1], theo_az, theo_el, units.key, np.radians(ORIENT_LIMIT_DEG))
     bad_dir = list(ori.flagged) if ori is not None else []
     spoiled = np.zeros(n, dtype=bool)
     for u in bad_dir:
@@ -175,10 +175,10 @@ def _reason(target, is_ref, why, u, ori, rows, fit, k, ident, mode, star_indices
     return head + tail
 
 
-def _identify(night, units, pairs: Pairs, ev, bad: list[int], ori: Orientation, fit: RobustFit, tol,
-              catalog, site, eop_override, eop_dir) -> dict[int, dict]:
+def _identify(night, units, pairs: Pairs, ev, suspects: list[int], ori: Orientation, fit: RobustFit,
+              tol, catalog, site, eop_override, eop_dir) -> dict[int, dict]:
     """unit → identified_as (the candidate that explains every pair of the unit), vectorized."""
-    bad = np.array(sorted(set(bad)), dtype=int)
+    bad = np.array(sorted(set(suspects)), dtype=int)
     r = night.r
     first, second = units.first[bad], units.second[bad]
     offset = ori.residual_rad[bad]
@@ -205,8 +205,9 @@ def _identify(night, units, pairs: Pairs, ev, bad: list[int], ori: Orientation, 
         mine = x == u
         return np.where(mine, c_az[row], th_az[x]), np.where(mine, c_el[row], th_el[x])
 
-    pa, pe = mean_direction(*end(b), *end(a), w)
-    res = (arc_rad(pa, pe, *end(s)) - ev["k_rad"][j]) * ARCSEC_PER_RAD - fit.model[j]
+    (b_az, b_el), (a_az, a_el), (s_az, s_el) = end(b), end(a), end(s)
+    pa, pe = mean_direction(b_az, b_el, a_az, a_el, w)
+    res = (arc_rad(pa, pe, s_az, s_el) - ev["k_rad"][j]) * ARCSEC_PER_RAD - fit.model[j]
     worst_abs = np.zeros(len(cand))
     np.maximum.at(worst_abs, row, np.abs(res))
     worst = np.zeros(len(cand))

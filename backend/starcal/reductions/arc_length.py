@@ -156,13 +156,16 @@ class _Night:
                             dtype=object)
         self.is_ref = np.array([k == ref_key for k in self.key], dtype=bool)
         self.has_time = r.utc is not None
-        self.t_s = (r.utc - r.utc[0]).sec if self.has_time else np.full(len(r.index), np.nan)
+        self.t_s: np.ndarray = (r.utc - r.utc[0]).sec if r.utc is not None else np.full(len(r.index), np.nan)
         self.order = np.argsort(self.t_s, kind="stable") if self.has_time else np.arange(len(r.index))
         self.az = reduced_azimuth_rad(r.azimuth_rad, self.faces)
         self.el = r.elevation_rad
-        self.theory_az = self.theory_el = None  # compensated: topocentric, unrefracted
-        self.ra = self.dec = None  # classic: apparent places of date
-        self.latitude_rad = None
+        # compensated: topocentric, unrefracted; classic: apparent places of date
+        self.theory_az: np.ndarray | None = None
+        self.theory_el: np.ndarray | None = None
+        self.ra: np.ndarray | None = None
+        self.dec: np.ndarray | None = None
+        self.latitude_rad: float | None = None
         self.doc_index = np.array([doc.source_index(int(i)) for i in r.index])
         self.utc = r.utc  # per reading; a burst's reading is at its mean instant (collapse_bursts)
         self.members: dict[int, np.ndarray] = {}  # burst reading → the positions of its frames
@@ -184,9 +187,9 @@ class _Night:
         its other frames leave the time order, so pairs, faces and blunders are by burst."""
         labels = [self.doc.sightings[i].burst for i in self.r.index]
         groups: dict[str, list[int]] = {}
-        for pos, label in enumerate(labels):
+        for position, label in enumerate(labels):
             if label is not None:
-                groups.setdefault(label, []).append(pos)
+                groups.setdefault(label, []).append(position)
         groups = {k: v for k, v in groups.items() if len(v) > 1}
         if not groups:
             return
@@ -212,7 +215,7 @@ class _Night:
             rep_t.append(self.t_s[rep])
         if self.utc is not None:
             self.utc = self.utc.copy()
-            self.utc[reps] = self.r.utc[0] + TimeDelta(np.array(rep_t), format="sec")
+            self.utc[reps] = self.utc[0] + TimeDelta(np.array(rep_t), format="sec")
         keep = np.flatnonzero(~drop)
         self.order = keep[np.argsort(self.t_s[keep], kind="stable")] if self.has_time else keep
 
@@ -250,7 +253,8 @@ def evaluate(night: _Night, units, pairs: Pairs, mode: str) -> dict:
         d_rad = arc_rad(ta, te, tsa, tse)
         h0, dec0 = erfa.ae2hd(ta, te, night.latitude_rad)
         h1, dec1 = erfa.ae2hd(tsa, tse, night.latitude_rad)
-        h, direction = h0 - h1, 0.0  # = α1 − α0 − ωΔt: the clock error may go either way
+        h = h0 - h1  # = α1 − α0 − ωΔt: the clock error may go either way
+        direction: float | np.ndarray = 0.0
     else:
         ra0, dec0, ra1, dec1 = _ends(units, pairs, night.ra, night.dec)
         d_rad = arc_rad(ra0, dec0, ra1, dec1)
@@ -285,7 +289,7 @@ def _opt_bool(x) -> bool | None:
 
 
 def pair_rows(night: _Night, units, pairs: Pairs, ev: dict) -> list[dict]:
-    t0 = night.r.utc[0] if night.has_time else None
+    t0 = night.r.utc[0] if night.r.utc is not None else None
     p_utc, s_utc = _iso(t0, ev["t_p"]), _iso(t0, ev["t_s"])
     ends_deg = [np.degrees(x) for x in ev["ends"]]
     rows = []
@@ -343,6 +347,7 @@ def _site(doc: Document, night: _Night, warnings: list[str]) -> tuple[Site, dict
         return Site(s.latitude_deg, s.longitude_deg, s.height_m), {
             "latitude_deg": s.latitude_deg, "longitude_deg": s.longitude_deg, "height_m": s.height_m,
             "approximate": bool(s.approximate), "source": "document"}
+    assert r.utc is not None and r.eo is not None  # compensated mode: every reading has its UTC
     ra, dec, _ = apparent_places(r.stars, r.utc, r.eo)
     est = estimate_site(r.elevation_rad, ra, dec, gast_rad(r.utc, r.eo), night.is_ref)
     warnings.append(
@@ -509,7 +514,8 @@ def _pointing_fit(night: _Night, units, pairs: Pairs, ev: dict, terms: list[str]
     face factor (CA, NPAE, IE reverse on face right) and refraction slope ∂E_free/∂E_read."""
     from .arc_pointing import fit_arc_terms
 
-    fit = fit_arc_terms(*ev["ends"], ev["diff"], terms, **_end_factors(night, units, pairs))
+    pa, pe, sa, se = ev["ends"]
+    fit = fit_arc_terms(pa, pe, sa, se, ev["diff"], terms, **_end_factors(night, units, pairs))
     out = fit.to_dict()
     out["note"] = ("research mode: TPOINT terms fitted to the pairs' d_minus_k_arcsec (ideal = raw + Δ); "
                    "terms the arcs cannot see are listed in 'unobservable' and not fitted; 'terms' can "

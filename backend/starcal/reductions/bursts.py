@@ -116,10 +116,12 @@ def screen_document(doc: Document, rows: list[SightingIn], index: np.ndarray,
     sel = np.flatnonzero(has)
     sub = [rows[i] for i in sel]
     t_s = None
-    if all(s.utc is not None for s in sub):
-        t0 = min(s.utc for s in sub)
-        t_s = np.array([(s.utc - t0).total_seconds() for s in sub])
-    keep_sub, summary = screen([s.burst for s in sub], [s.target for s in sub], az_deg[sel],
+    instants = [s.utc for s in sub if s.utc is not None]
+    t0 = min(instants) if len(instants) == len(sub) else None
+    if t0 is not None:
+        t_s = np.array([(t - t0).total_seconds() for t in instants])
+    labels = [str(s.burst) for s in sub]
+    keep_sub, summary = screen(labels, [s.target for s in sub], az_deg[sel],
                                el_deg[sel], t_s, [int(index[i]) for i in sel],
                                [s.face or "L" for s in sub])
     keep = np.ones(len(rows), dtype=bool)
@@ -128,5 +130,5 @@ def screen_document(doc: Document, rows: list[SightingIn], index: np.ndarray,
              "rule": f"offset from the burst's straight line in time beyond max({K_SIGMA:g} σ, "
                      f"{FLOOR_ARCSEC:g}″), σ = median offset / √(2 ln 2); bursts of ≥ {MIN_FRAMES} frames; "
                      "rejected frames are left out of the reduction",
-             "time_origin_utc": None if t_s is None else min(s.utc for s in sub).isoformat()}
+             "time_origin_utc": None if t0 is None else t0.isoformat()}
     return keep, block

@@ -60,8 +60,9 @@ def pair_units(units: Units, pairing: str, bracket_max_s: float, doc_field) -> P
             "Polaris and at least one other star read one after the other", "sightings")
     by_label: dict[str, list[int]] = {}
     for r in refs:
-        if units.pair_label[r] is not None:
-            by_label.setdefault(units.pair_label[r], []).append(int(r))
+        ref_label = units.pair_label[r]
+        if ref_label is not None:
+            by_label.setdefault(ref_label, []).append(int(r))
     prev_ref = np.full(n, -1)
     next_ref = np.full(n, -1)
     last = -1
@@ -74,7 +75,10 @@ def pair_units(units: Units, pairing: str, bracket_max_s: float, doc_field) -> P
         next_ref[u] = last
         if units.is_ref[u]:
             last = u
-    out_s, out_b, out_a, out_k = [], [], [], []
+    out_s: list[int] = []
+    out_b: list[int] = []
+    out_a: list[int] = []
+    out_k: list[str] = []
     problems: list[Problem] = []
     for s in stars:
         label = units.pair_label[s]
@@ -87,7 +91,9 @@ def pair_units(units: Units, pairing: str, bracket_max_s: float, doc_field) -> P
                     "to one Polaris sighting (or to the two that bracket the star)"))
                 continue
             b, a = mates[0], mates[-1]
-            out_s.append(s), out_b.append(b), out_a.append(a)
+            out_s.append(int(s))
+            out_b.append(b)
+            out_a.append(a)
             out_k.append("explicit" if a == b else "explicit_bracketed")
             continue
         if pairing == "explicit":
@@ -97,11 +103,15 @@ def pair_units(units: Units, pairing: str, bracket_max_s: float, doc_field) -> P
         b, a = int(prev_ref[s]), int(next_ref[s])
         span = units.t_s[a] - units.t_s[b] if a >= 0 and b >= 0 else np.inf
         if b >= 0 and a >= 0 and pairing != "preceding" and not span > bracket_max_s:
-            out_s.append(s), out_b.append(b), out_a.append(a), out_k.append("bracketed")
+            chosen = (b, a, "bracketed")
         elif b >= 0:
-            out_s.append(s), out_b.append(b), out_a.append(b), out_k.append("preceding")
+            chosen = (b, b, "preceding")
         else:
-            out_s.append(s), out_b.append(a), out_a.append(a), out_k.append("following")
+            chosen = (a, a, "following")
+        out_s.append(int(s))
+        out_b.append(chosen[0])
+        out_a.append(chosen[1])
+        out_k.append(chosen[2])
     if problems:
         raise InputError.collect(problems)
     star = np.array(out_s, dtype=int)

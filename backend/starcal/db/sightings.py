@@ -13,6 +13,7 @@ from typing import Any
 
 import orjson
 from sqlalchemy import JSON, Boolean, Float, Integer, String, cast, func, insert, literal, select, text
+from sqlalchemy.exc import DBAPIError
 from sqlalchemy.orm import Session
 
 from . import models as m
@@ -186,9 +187,10 @@ def _insert_sqlite(conn: Any, table: Any, rows: list[dict]) -> None:
 
 
 def _copy_type(kind: Any) -> str:
-    """The binary COPY type a column's value is sent as (JSON goes as its text)."""
+    """The binary COPY type a column's value is sent as: instants as ``timestamptz`` (aware
+    datetimes, made naive UTC by the INSERT), JSON as its text."""
     if isinstance(kind, UTCDateTime):
-        return "timestamp"
+        return "timestamptz"
     if isinstance(kind, Boolean):
         return "bool"
     if isinstance(kind, Float):
@@ -198,31 +200,28 @@ def _copy_type(kind: Any) -> str:
     return "text"  # String, Text, JSON (encoded here): the same bytes as text on the wire
 
 
-def _naive_utc(v: datetime | None) -> datetime | None:
-    """An instant as a ``timestamp`` column holds it: naive UTC."""
-    if v is None:
-        return None
-    return (v if v.tzinfo is UTC else v.astimezone(UTC)).replace(tzinfo=None)
-
-
 def _insert_copy(conn: Any, table: Any, rows: list[dict], suffix: str = "") -> set[int]:
     """PostgreSQL bulk insert: ids from the table's sequence (one statement, set as
     ``row["id"]``), the rows by binary ``COPY`` into a temporary table, then one ``INSERT ...
     SELECT`` into ``table`` ending in ``suffix`` (e.g. ``ON CONFLICT ... RETURNING id``).
 
-    Binary COPY sends each value in the server's own format (float8 bit for bit, instants as
-    naive UTC): the server parses no text but the ``raw`` JSON (orjson-encoded), where the
-    former one-JSON-parameter insert spent a third of its time in the JSON parser. Constraints
-    (the unique index deciding ON CONFLICT, the foreign keys) apply at the final INSERT,
-    exactly as before. The temporary table is dropped at once (and ON COMMIT DROP when the
-    transaction fails first), so a second call in one transaction finds no leftover.
-    Returns the ids the statement returned."""
+    Binary COPY sends each value in the server's own format (float8 bit for bit; instants as
+    ``timestamptz``, which the INSERT turns into the column's naive UTC with ``AT TIME ZONE
+    'UTC'``, whatever the session's time zone): the server parses no text but the ``raw``
+    JSON (orjson-encoded), where the former one-JSON-parameter insert spent a third of its
+    time in the JSON parser. Constraints (the unique index deciding ON CONFLICT, the foreign
+    keys) apply at the final INSERT, exactly as before. The temporary table is dropped at once
+    (and ON COMMIT DROP when the transaction fails first), so a second call in one
+    transaction finds no leftover. Returns the ids the statement returned."""
     if not rows:
         return set()
     sequence = _serial_sequence(conn, table.name)
+    dbapi_error = conn.dialect.loaded_dbapi.Error
     cursor = conn.connection.driver_connection.cursor()  # the session's own transaction
     try:
         return _copy_rows(cursor, sequence, table, rows, suffix)
+    except dbapi_error as exc:  # as SQLAlchemy raises it (IntegrityError, ...): callers catch those
+        raise DBAPIError.instance(None, None, exc, dbapi_error, dialect=conn.dialect) from exc
     finally:
         cursor.close()
 
@@ -231,32 +230,26 @@ def _copy_rows(cursor: Any, sequence: str, table: Any, rows: list[dict], suffix:
     cursor.execute("SELECT nextval(%s::regclass) FROM generate_series(1, %s)", (sequence, len(rows)))
     for row, (new_id,) in zip(rows, cursor.fetchall(), strict=True):
         row["id"] = new_id
-    names = [c.name for c in table.columns if c.name in rows[0]]
-    convert: list[tuple[int, Any]] = []
-    for i, name in enumerate(names):
-        kind = table.c[name].type
-        if isinstance(kind, UTCDateTime):
-            convert.append((i, _naive_utc))
-        elif isinstance(kind, JSON):
-            convert.append((i, lambda v: None if v is None else _json_text(v)))
-    getter = itemgetter(*names)
+    columns = [c for c in table.columns if c.name in rows[0]]
+    names = [c.name for c in columns]
+    instants = {c.name for c in columns if isinstance(c.type, UTCDateTime)}
+    json_at = [i for i, c in enumerate(columns) if isinstance(c.type, JSON)]
     cols = ", ".join(f'"{name}"' for name in names)
     staging = f'"starcal_{table.name}_in"'
-    cursor.execute(f'CREATE TEMPORARY TABLE {staging} (LIKE "{table.name}") ON COMMIT DROP')
-    cache: dict[Any, Any] = {}  # created_at, excluded_at: one instant per batch
+    staged = ", ".join(f'"{n}"::timestamptz AS "{n}"' if n in instants else f'"{n}"' for n in names)
+    cursor.execute(f'CREATE TEMPORARY TABLE {staging} ON COMMIT DROP AS SELECT {staged} '
+                   f'FROM "{table.name}" WITH NO DATA')
+    getter = itemgetter(*names)
     with cursor.copy(f"COPY {staging} ({cols}) FROM STDIN (FORMAT BINARY)") as copy:
-        copy.set_types([_copy_type(table.c[name].type) for name in names])
+        copy.set_types([_copy_type(c.type) for c in columns])
         for row in rows:
             out = list(getter(row))
-            for i, f in convert:
-                v = out[i]
-                if isinstance(v, datetime):
-                    t = cache.get(v)
-                    out[i] = t if t is not None else cache.setdefault(v, f(v))
-                else:
-                    out[i] = f(v)
+            for i in json_at:
+                if out[i] is not None:
+                    out[i] = _json_text(out[i])
             copy.write_row(out)
-    cursor.execute(f'INSERT INTO "{table.name}" ({cols}) SELECT {cols} FROM {staging}{suffix}')
+    picked = ", ".join(f"\"{n}\" AT TIME ZONE 'UTC'" if n in instants else f'"{n}"' for n in names)
+    cursor.execute(f'INSERT INTO "{table.name}" ({cols}) SELECT {picked} FROM {staging}{suffix}')
     inserted = {r[0] for r in cursor.fetchall()} if "RETURNING" in suffix else set()
     cursor.execute(f"DROP TABLE {staging}")
     return inserted

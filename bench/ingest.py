@@ -7,7 +7,10 @@
 Frames mode (``--frames``): station frames at station rates, 50,000 frames in batches of
 10,000 per request (goal ≥ 20,000 frames/s on PostgreSQL, ≥ 10,000/s on SQLite), against
 batches of 100 as a ratio, and the same frames through the station client's spool
-(``starcal.client``: spooled locally, then drained), each checked stored exactly once.
+(``starcal.client``: spooled locally, then drained), each checked stored exactly once. It
+prints the CPU per frame of the server process, of its PostgreSQL backends (found by the
+``application_name`` the server's URL is given) and of this client: the load of a shared
+machine moves the wall-clock rate far more than these.
 
 Run:  .venv/bin/python bench/ingest.py [--engines sqlite,postgresql] [--n 10000] [--frames]
 PostgreSQL comes from STARCAL_TEST_DATABASE_URL (default the local `test` database); each

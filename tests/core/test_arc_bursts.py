@@ -88,3 +88,16 @@ def test_a_burst_is_one_face():
         _reduce(doc)
     assert exc.value.problems[0].field == "sightings[20].face"
     assert "one face" in exc.value.problems[0].message
+
+
+def test_a_burst_is_one_pointing():
+    """A label given again to a later pointing of the same star is refused, not averaged."""
+    night = make_burst_night(0)
+    doc = copy.deepcopy(night.doc)
+    later = [i for i, x in enumerate(doc["sightings"]) if x["burst"] == "P2"]  # Polaris, ≥ 160 s on
+    for i in later:
+        doc["sightings"][i]["burst"] = "P0"
+    with pytest.raises(InputError) as exc:
+        _reduce(doc)
+    assert exc.value.problems[0].field == f"sightings[{later[-1]}].burst"
+    assert "give each pointing its own label" in exc.value.problems[0].message

@@ -59,6 +59,8 @@ from .skipping import prepare_skipping
 from .tolerance import OMEGA_RAD_S, PAPER_RULE_S, arc_change_rad, time_tolerance_s
 
 MODES = ("compensated", "classic")
+#: a burst is one pointing: its frames within this of each other (a tracker's burst lasts seconds)
+MAX_BURST_SPAN_S = 120.0
 #: the paper's 1" tolerance (5 min 24 s): the longest unbracketed Polaris–star gap without a warning
 MAX_GAP_S = PAPER_RULE_S["tolerance_1as_s"]
 OPTION_DEFAULTS: dict[str, Any] = {
@@ -201,8 +203,14 @@ class _Night:
         self.t_s = np.array(self.t_s, dtype=float)
         drop = np.zeros(len(self.r.index), dtype=bool)
         reps, rep_t = [], []
-        for pos_list in groups.values():
+        for label, pos_list in groups.items():
             pos = np.array(pos_list, dtype=int)
+            span = float(np.ptp(self.t_s[pos])) if self.has_time else 0.0
+            if span > MAX_BURST_SPAN_S:
+                last = int(pos[int(np.argmax(self.t_s[pos]))])
+                raise InputError(f"burst {label!r} spans {span:.0f} s, more than {MAX_BURST_SPAN_S:g} s: a "
+                                 "burst is the frames of one pointing; give each pointing its own label",
+                                 f"sightings[{int(self.doc_index[last])}].burst")
             rep = int(pos[0])
             for lon_name, lat_name in pairs:
                 lon, lat = getattr(self, lon_name), getattr(self, lat_name)

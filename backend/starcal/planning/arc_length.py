@@ -29,7 +29,7 @@ from .common import (
     site_dict,
     stars_by_grid,
 )
-from .ephemeris import arc_ephemeris
+from .ephemeris import BRIGHT_MAX_MAG, arc_ephemeris, bright_floor_deg, bright_in_view
 
 #: the paper's fixed untimed rule, for reference: 5 min 24 s for 1", 3 min 49 s for 0.5"
 PAPER_TOLERANCE_1AS_S = 324.0
@@ -51,6 +51,7 @@ class ArcPlanOptions:
     min_arc_from_polaris_deg: float = 10.0
     long_tolerance_s: float = 120.0  # a pair at least this tolerant is marked "long"
     grid_step_s: float = 600.0
+    bright_table: bool = True  # carry the bright-star table in the ephemeris (planning.ephemeris)
 
 
 def untimed_tolerance_s(
@@ -98,7 +99,8 @@ def plan_arc_length(
     pol = cat.index_of_hip(POLARIS_HIP)
     if pol is None:
         raise InputError("the catalog holds no Polaris (HIP 11767)", "catalog")
-    cand = bright(cat, o.max_mag)
+    # the bright-star table's stars ride on the candidates' grid (its window samples)
+    cand = bright(cat, max(o.max_mag, BRIGHT_MAX_MAG) if o.bright_table else o.max_mag)
     cand = cand[cand != pol]
     idx = np.concatenate([[pol], cand])
     sub = cat.take(idx)
@@ -111,7 +113,7 @@ def plan_arc_length(
     polaris_el_deg = el_deg[0]
     in_band = np.all((el_deg >= o.min_elevation_deg) & (el_deg <= o.max_elevation_deg), axis=1)
     arc_deg = np.degrees(arc_rad(ra[0], dec[0], ra, dec))
-    ok = in_band & (arc_deg >= o.min_arc_from_polaris_deg)
+    ok = in_band & (arc_deg >= o.min_arc_from_polaris_deg) & (sub.mag <= o.max_mag)
     ok[0] = False
     if o.far_from_polaris:
         ok &= arc_deg > 90.0
@@ -158,6 +160,16 @@ def plan_arc_length(
         sequence += [{"target": "Polaris", "role": "polaris"}, {"target": s["target"], "role": "star"}]
     if stars:
         sequence.append({"target": "Polaris", "role": "polaris"})
+    planned = np.array([0] + [int(k[j]) for j in chosen], dtype=int)
+    bright_cat, bright_info = None, None
+    if o.bright_table:
+        floor_deg = bright_floor_deg(o.min_elevation_deg)
+        view = bright_in_view(sub.mag, el_deg, floor_deg)
+        view[planned] = False
+        bright_cat = sub.take(np.flatnonzero(view))
+        bright_info = {"elevation_floor_deg": floor_deg,
+                       "rule": (f"catalog stars with mag ≤ {BRIGHT_MAX_MAG:g} whose unrefracted "
+                                f"elevation reaches {floor_deg:g}° during the window, not planned")}
     return {
         "method": "arc_length",
         "start_utc": iso(start),
@@ -180,8 +192,8 @@ def plan_arc_length(
         "paper_tolerance_05as_s": PAPER_TOLERANCE_05AS_S,
         "notes": _arc_notes(stars, o, polaris_el_deg[jmid]),
         "eop": eo.provenance(),
-        "ephemeris": arc_ephemeris(sub.take(np.array([0] + [int(k[j]) for j in chosen], dtype=int)),
-                                   site, start, o.window_s, eop_dir=eop_dir),
+        "ephemeris": arc_ephemeris(sub.take(planned), site, start, o.window_s, eop_dir=eop_dir,
+                                   bright=bright_cat, bright_info=bright_info),
     }
 
 

@@ -66,9 +66,10 @@ def test_tracks_interpolated_at_random_instants_match_direct_observed_places(cas
         az, el = lagrange4(s, table["step_s"], t_s[i])
         sl = slice(i * per_star, (i + 1) * per_star)
         err[i] = arc_rad(az, el, op.azimuth_rad[sl], op.elevation_unrefracted_rad[sl]) * ARCSEC_PER_RAD
-    # measured: ~1.5" max, the 1e-3° rounding of the values (the interpolation itself is < 0.1")
+    # measured: ≤ 3" (bench/plan_bright_stars.py), the 1e-3° rounding of the nodes carried through
+    # the Lagrange weights; the interpolation itself errs by < 0.1"
     assert err.max() <= BOUND_ARCSEC
-    assert err.max() < 3.0
+    assert err.max() < 5.0
 
 
 def test_every_bright_star_in_view_is_in_the_table_and_nothing_else(case):

@@ -107,9 +107,10 @@ def main() -> None:
         one_s = best_s(vectorized)
         table_bytes = len(json.dumps(table).encode())
         plan_bytes = len(json.dumps(plan).encode())
+        gzip_bytes = len(gzip.compress(json.dumps(table).encode()))
         print(f"window {window_s / 3600:.0f} h: {len(table['stars'])} bright stars × {table['n_times']} "
-              f"instants; table {table_bytes / 1000:.1f} kB JSON ({len(gzip.compress(json.dumps(table).encode())) / 1000:.1f} kB "
-              f"gzip) of a {plan_bytes / 1000:.1f} kB plan")
+              f"instants; table {table_bytes / 1000:.1f} kB JSON ({gzip_bytes / 1000:.1f} kB gzip) of a "
+              f"{plan_bytes / 1000:.1f} kB plan")
         print(f"  plan with the table {with_s * 1000:.0f} ms, without {bare_s * 1000:.0f} ms: "
               f"ratio {with_s / bare_s:.2f} (+{(with_s - bare_s) * 1000:.0f} ms); "
               f"the tracks alone: one vectorized call {one_s * 1000:.0f} ms vs one call per star "

@@ -10,7 +10,16 @@ import numpy as np
 import pytest
 from astropy.time import Time, TimeDelta
 from e2e_support import wait_js
-from field_ui import TRUE_SITE, Instrument, compute_plan, enter_sighting, login, open_observe, start_session, unsynced
+from field_ui import (
+    TRUE_SITE,
+    Instrument,
+    compute_plan,
+    enter_sighting,
+    login,
+    open_observe,
+    start_session,
+    unsynced,
+)
 from starcal.astro.places import observed_places
 from starcal.astro.spherical import arc_rad
 from starcal.astro.stars import default_catalog
@@ -31,13 +40,14 @@ def bright_star_to_read(plan: dict) -> str:
     cat = default_catalog()
     stars = cat.take(np.array([cat.index_of_hip(h) for h in hips]))
     now = Time.now()
+    good = np.ones(len(table), dtype=bool)
     for dt_s in (0.0, 600.0):
         op = observed_places(stars, now + TimeDelta(np.full(len(hips), dt_s), format="sec"), TRUE_SITE)
         a, e = op.azimuth_rad, op.elevation_unrefracted_rad
         sep = np.degrees(arc_rad(a[:, None], e[:, None], a[None, :], e[None, :]))
         np.fill_diagonal(sep, 360.0)
         ok = (np.degrees(e) > 20.0) & (np.degrees(e) < 70.0) & (sep.min(axis=1) > 2.0)
-        good = ok[:len(table)] if dt_s == 0.0 else good & ok[:len(table)]
+        good &= ok[:len(table)]
     assert good.any(), "no isolated bright star in view: the table is empty or the sky is odd"
     return table[int(np.flatnonzero(good)[0])]["target"]  # the table is brightest first
 

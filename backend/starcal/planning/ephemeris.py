@@ -10,6 +10,7 @@ from __future__ import annotations
 
 from dataclasses import fields, replace
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 from astropy.time import Time, TimeDelta
@@ -67,8 +68,10 @@ def bright_in_view(mag: np.ndarray, elevation_deg: np.ndarray, floor_deg: float)
 
 def _stack(a: Catalog, b: Catalog) -> Catalog:
     """The rows of ``a`` then those of ``b`` (same columns)."""
-    arrays = {f.name: np.concatenate([getattr(a, f.name), getattr(b, f.name)])
-              for f in fields(a) if isinstance(getattr(a, f.name), np.ndarray)}
+    arrays: dict[str, Any] = {
+        f.name: np.concatenate([getattr(a, f.name), getattr(b, f.name)])
+        for f in fields(a) if isinstance(getattr(a, f.name), np.ndarray)
+    }
     return replace(a, **arrays)
 
 

@@ -69,20 +69,19 @@ def test_a_reading_on_a_bright_unplanned_star_is_named_as_that_star():
     np.fill_diagonal(sep, 360.0)
     chosen = [i for i in range(len(table)) if el[i] > 10.0 and sep[i].min() > 1.0]
     assert len(chosen) > 30
-    cases = [{"polaris": polaris, "sighting": {"target": typed, "utc": iso(t_star),
-                                               "azimuth_deg": float(az[i]), "elevation_deg": float(el[i])}}
-             for i in chosen]
+    def case(target: str, az_deg: float, el_deg: float) -> dict:
+        reading = {"azimuth_deg": float(az_deg), "elevation_deg": float(el_deg)}
+        return {"polaris": polaris, "sighting": {"target": target, "utc": iso(t_star), **reading}}
+
+    cases = [case(typed, az[i], el[i]) for i in chosen]
     # and: the typed star's own reading, a reading far from every star, and a bright star typed
     j = len(table)  # plan["stars"][0], the typed one
-    cases.append({"polaris": polaris, "sighting": {"target": typed, "utc": iso(t_star),
-                                                   "azimuth_deg": float(az[j]), "elevation_deg": float(el[j])}})
+    cases.append(case(typed, az[j], el[j]))
     far_az, far_el = float((az[chosen[0]] + 7.0) % 360.0), float(el[chosen[0]] + 3.0)
     far_ok = np.degrees(arc_rad(np.radians(far_az), np.radians(far_el), a, e)).min() > 1.0
-    cases.append({"polaris": polaris, "sighting": {"target": typed, "utc": iso(t_star),
-                                                   "azimuth_deg": far_az, "elevation_deg": far_el}})
+    cases.append(case(typed, far_az, far_el))
     k, m = chosen[0], chosen[1]
-    cases.append({"polaris": polaris, "sighting": {"target": table[k]["target"], "utc": iso(t_star),
-                                                   "azimuth_deg": float(az[m]), "elevation_deg": float(el[m])}})
+    cases.append(case(table[k]["target"], az[m], el[m]))
     meteo = {"pressure_hpa": METEO.pressure_hpa, "temperature_c": METEO.temperature_c,
              "relative_humidity": METEO.relative_humidity}
     out = run_js({"ephemeris": eph, "meteo": meteo, "cases": cases})

@@ -59,6 +59,8 @@ from .skipping import prepare_skipping
 from .tolerance import OMEGA_RAD_S, PAPER_RULE_S, arc_change_rad, time_tolerance_s
 
 MODES = ("compensated", "classic")
+#: a burst is one pointing: its frames within this of each other (a tracker's burst lasts seconds)
+MAX_BURST_SPAN_S = 120.0
 #: the paper's 1" tolerance (5 min 24 s): the longest unbracketed Polaris–star gap without a warning
 MAX_GAP_S = PAPER_RULE_S["tolerance_1as_s"]
 OPTION_DEFAULTS: dict[str, Any] = {
@@ -156,19 +158,86 @@ class _Night:
                             dtype=object)
         self.is_ref = np.array([k == ref_key for k in self.key], dtype=bool)
         self.has_time = r.utc is not None
-        self.t_s = (r.utc - r.utc[0]).sec if self.has_time else np.full(len(r.index), np.nan)
+        self.t_s: np.ndarray = (r.utc - r.utc[0]).sec if r.utc is not None else np.full(len(r.index), np.nan)
         self.order = np.argsort(self.t_s, kind="stable") if self.has_time else np.arange(len(r.index))
         self.az = reduced_azimuth_rad(r.azimuth_rad, self.faces)
         self.el = r.elevation_rad
-        self.theory_az = self.theory_el = None  # compensated: topocentric, unrefracted
-        self.ra = self.dec = None  # classic: apparent places of date
-        self.latitude_rad = None
+        # compensated: topocentric, unrefracted; classic: apparent places of date
+        self.theory_az: np.ndarray | None = None
+        self.theory_el: np.ndarray | None = None
+        self.ra: np.ndarray | None = None
+        self.dec: np.ndarray | None = None
+        self.latitude_rad: float | None = None
         self.doc_index = np.array([doc.source_index(int(i)) for i in r.index])
+        self.utc = r.utc  # per reading; a burst's reading is at its mean instant (collapse_bursts)
+        self.members: dict[int, np.ndarray] = {}  # burst reading → the positions of its frames
+
+    def frames(self, positions) -> list[int]:
+        """Document indices of the readings at ``positions``, every frame of a burst."""
+        out: set[int] = set()
+        for p in np.atleast_1d(positions):
+            out.update(int(self.doc_index[q]) for q in self.members.get(int(p), (int(p),)))
+        return sorted(out)
+
+    def collapse_bursts(self) -> None:
+        """Each burst (its frames left after :mod:`.bursts` screened them) becomes one reading:
+        the mean direction of its frames (unit vectors), at the mean of their instants, and
+        the theory (compensated: the star's place at each frame's own instant; classic: its
+        place of date) averaged over the same frames the same way, so the star's motion
+        during the burst is in both and d − K is exact to first order in the instrument's
+        error, like the face mean (:mod:`.faces`). The burst's first frame holds the mean;
+        its other frames leave the time order, so pairs, faces and blunders are by burst."""
+        labels = [self.doc.sightings[i].burst for i in self.r.index]
+        groups: dict[str, list[int]] = {}
+        for position, label in enumerate(labels):
+            if label is not None:
+                groups.setdefault(label, []).append(position)
+        groups = {k: v for k, v in groups.items() if len(v) > 1}
+        if not groups:
+            return
+        pairs = [("az", "el"), ("theory_az", "theory_el"), ("ra", "dec")]
+        for lon_name, lat_name in pairs:
+            if getattr(self, lon_name) is not None:
+                setattr(self, lon_name, np.array(getattr(self, lon_name), dtype=float))
+                setattr(self, lat_name, np.array(getattr(self, lat_name), dtype=float))
+        self.t_s = np.array(self.t_s, dtype=float)
+        drop = np.zeros(len(self.r.index), dtype=bool)
+        reps, rep_t = [], []
+        for label, pos_list in groups.items():
+            pos = np.array(pos_list, dtype=int)
+            span = float(np.ptp(self.t_s[pos])) if self.has_time else 0.0
+            if span > MAX_BURST_SPAN_S:
+                last = int(pos[int(np.argmax(self.t_s[pos]))])
+                raise InputError(f"burst {label!r} spans {span:.0f} s, more than {MAX_BURST_SPAN_S:g} s: a "
+                                 "burst is the frames of one pointing; give each pointing its own label",
+                                 f"sightings[{int(self.doc_index[last])}].burst")
+            rep = int(pos[0])
+            for lon_name, lat_name in pairs:
+                lon, lat = getattr(self, lon_name), getattr(self, lat_name)
+                if lon is not None:
+                    lon[rep], lat[rep] = _mean_direction(lon[pos], lat[pos])
+            self.t_s[rep] = float(np.mean(self.t_s[pos]))
+            self.members[rep] = pos
+            drop[pos[1:]] = True
+            reps.append(rep)
+            rep_t.append(self.t_s[rep])
+        if self.utc is not None:
+            self.utc = self.utc.copy()
+            self.utc[reps] = self.utc[0] + TimeDelta(np.array(rep_t), format="sec")
+        keep = np.flatnonzero(~drop)
+        self.order = keep[np.argsort(self.t_s[keep], kind="stable")] if self.has_time else keep
 
     def units(self, only_face: str | None = None):
         return build_units(self.order, self.key, self.is_ref, self.t_s, self.faces, self.labels, self.az,
                            self.doc_index, combine=only_face is None,
                            window_s=self.opts["face_window_s"], only_face=only_face)
+
+
+def _mean_direction(lon_rad: np.ndarray, lat_rad: np.ndarray) -> tuple[float, float]:
+    """The normalised mean of unit vectors (no azimuth wrap, exact at the zenith too)."""
+    c = np.cos(lat_rad)
+    x, y, z = np.mean(c * np.cos(lon_rad)), np.mean(c * np.sin(lon_rad)), np.mean(np.sin(lat_rad))
+    return float(np.arctan2(y, x) % (2 * np.pi)), float(np.arctan2(z, np.hypot(x, y)))
 
 
 def _ends(units, pairs: Pairs, lon, lat):
@@ -192,7 +261,8 @@ def evaluate(night: _Night, units, pairs: Pairs, mode: str) -> dict:
         d_rad = arc_rad(ta, te, tsa, tse)
         h0, dec0 = erfa.ae2hd(ta, te, night.latitude_rad)
         h1, dec1 = erfa.ae2hd(tsa, tse, night.latitude_rad)
-        h, direction = h0 - h1, 0.0  # = α1 − α0 − ωΔt: the clock error may go either way
+        h = h0 - h1  # = α1 − α0 − ωΔt: the clock error may go either way
+        direction: float | np.ndarray = 0.0
     else:
         ra0, dec0, ra1, dec1 = _ends(units, pairs, night.ra, night.dec)
         d_rad = arc_rad(ra0, dec0, ra1, dec1)
@@ -227,15 +297,14 @@ def _opt_bool(x) -> bool | None:
 
 
 def pair_rows(night: _Night, units, pairs: Pairs, ev: dict) -> list[dict]:
-    t0 = night.r.utc[0] if night.has_time else None
+    t0 = night.r.utc[0] if night.r.utc is not None else None
     p_utc, s_utc = _iso(t0, ev["t_p"]), _iso(t0, ev["t_s"])
-    doc_index = night.doc_index
     ends_deg = [np.degrees(x) for x in ev["ends"]]
     rows = []
     for j in range(len(pairs)):
         s, b, a = pairs.star[j], pairs.ref_before[j], pairs.ref_after[j]
         members = sorted({int(units.first[s]), int(units.second[s])})
-        refs = sorted({int(units.first[u]) for u in (b, a)} | {int(units.second[u]) for u in (b, a)})
+        refs = [units.first[b], units.second[b], units.first[a], units.second[a]]
         rows.append({
             "target": str(night.r.stars.label[members[0]] or night.r.targets[members[0]]),
             "polaris_utc": p_utc[j],
@@ -257,8 +326,8 @@ def pair_rows(night: _Night, units, pairs: Pairs, ev: dict) -> list[dict]:
             "polaris_elevation_deg": float(ends_deg[1][j]),
             "star_azimuth_deg": float(ends_deg[2][j] % 360.0),
             "star_elevation_deg": float(ends_deg[3][j]),
-            "star_sightings": [int(doc_index[m]) for m in members],
-            "polaris_sightings": [int(doc_index[m]) for m in refs],
+            "star_sightings": night.frames(members),
+            "polaris_sightings": night.frames(refs),
         })
     return rows
 
@@ -286,6 +355,7 @@ def _site(doc: Document, night: _Night, warnings: list[str]) -> tuple[Site, dict
         return Site(s.latitude_deg, s.longitude_deg, s.height_m), {
             "latitude_deg": s.latitude_deg, "longitude_deg": s.longitude_deg, "height_m": s.height_m,
             "approximate": bool(s.approximate), "source": "document"}
+    assert r.utc is not None and r.eo is not None  # compensated mode: every reading has its UTC
     ra, dec, _ = apparent_places(r.stars, r.utc, r.eo)
     est = estimate_site(r.elevation_rad, ra, dec, gast_rad(r.utc, r.eo), night.is_ref)
     warnings.append(
@@ -318,6 +388,7 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
         utc = r.utc if r.utc is not None else _epoch(opts) + TimeDelta(np.zeros(len(r.index)), format="sec")
         night.ra, night.dec, eo = apparent_places(r.stars, utc, r.eo)
         r.eo = eo
+    night.collapse_bursts()  # frame bursts: one reading each, pairs and blunders by burst
     units = night.units()
     every = pair_units(units, opts["pairing"], opts["bracket_max_s"], _unit_field(night, units))
     ev_every = evaluate(night, units, every, mode)
@@ -340,8 +411,9 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
         p["rejected"] = True
         p["reason"] = next((why[i] for i in p["star_sightings"] + p["polaris_sightings"] if i in why), None)
     if scr.entries:
-        named = sorted({f"{e['index']} ({e['target']})" for e in scr.entries})
-        warnings.append(f"{len(named)} sighting(s) rejected as wrong stars or blunders: "
+        named = _named(night, scr.entries)
+        n_bad = len({e["index"] for e in scr.entries})
+        warnings.append(f"{n_bad} sighting(s) rejected as wrong stars or blunders: "
                         f"{', '.join(named)}; {len(rejected_rows)} pair(s) left out of Δ and σ (see "
                         "'rejected' for what each reading fits)")
     if len(rejected_rows) * 5 > len(every):
@@ -392,6 +464,24 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
     return report
 
 
+def _named(night: _Night, entries: list[dict]) -> list[str]:
+    """The rejected sightings for the warning: "12 (Vega)", a burst as one item."""
+    burst_of = {int(night.doc_index[p]): night.doc.sightings[int(i)].burst
+                for p, i in enumerate(night.r.index)}
+    bursts: dict[str, list[dict]] = {}
+    out = set()
+    for e in entries:
+        label = burst_of.get(e["index"])
+        if label is None:
+            out.add(f"{e['index']} ({e['target']})")
+        else:
+            bursts.setdefault(label, []).append(e)
+    for label, es in bursts.items():
+        idx = sorted(e["index"] for e in es)
+        out.add(f"burst {label!r} ({es[0]['target']}: {len(idx)} frames, sightings {idx[0]}..{idx[-1]})")
+    return sorted(out)
+
+
 def _end_factors(night: _Night, units, pairs: Pairs) -> dict:
     """Per pair end: face factor (CA, NPAE, IE reverse on face right) and refraction slope
     ∂E_free/∂E_read, as :func:`.arc_pointing.design_matrix` takes them."""
@@ -432,7 +522,8 @@ def _pointing_fit(night: _Night, units, pairs: Pairs, ev: dict, terms: list[str]
     face factor (CA, NPAE, IE reverse on face right) and refraction slope ∂E_free/∂E_read."""
     from .arc_pointing import fit_arc_terms
 
-    fit = fit_arc_terms(*ev["ends"], ev["diff"], terms, **_end_factors(night, units, pairs))
+    pa, pe, sa, se = ev["ends"]
+    fit = fit_arc_terms(pa, pe, sa, se, ev["diff"], terms, **_end_factors(night, units, pairs))
     out = fit.to_dict()
     out["note"] = ("research mode: TPOINT terms fitted to the pairs' d_minus_k_arcsec (ideal = raw + Δ); "
                    "terms the arcs cannot see are listed in 'unobservable' and not fitted; 'terms' can "

@@ -110,12 +110,21 @@ def suggestions(name: str, n: int = 5) -> list[str]:
     out: list[str] = []
     for key in close:
         star = table[index[key]]
-        label = f"{star.display} (HIP {star.hip})"
+        label = f"{display_name(star.hip)} (HIP {star.hip})"
         if label not in out:
             out.append(label)
     return out[:n]
 
 
 def display_name(hip: int) -> str:
+    """The name a crew would say that also names this star back: the proper name, Bayer or
+    Flamsteed designation that :func:`resolve_hip` maps to ``hip`` (two stars are both
+    "Sabik": η Oph keeps it, η Ser is shown as "η Ser"), else "HIP n"."""
     star = names_table().get(int(hip))
-    return star.display if star else f"HIP {hip}"
+    if star is None:
+        return f"HIP {hip}"
+    index = _index()
+    for alias in (star.proper_name, star.bayer, star.flamsteed):
+        if alias and index.get(normalize(alias)) == star.hip:
+            return alias
+    return f"HIP {hip}"

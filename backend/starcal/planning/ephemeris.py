@@ -174,8 +174,9 @@ def arc_ephemeris(
 
 
 def _target_name(label: str, hip: int) -> str:
-    """The catalog's display name, unless it resolves to another star (two Hipparcos stars are
-    both "Sabik" in the names table): then "HIP n", so that the server stores the right star."""
+    """The catalog's label, unless it resolves to another star (an imported catalog's label can:
+    the default catalog's are :func:`~starcal.astro.names.display_name`, which never does):
+    then "HIP n", so that the server stores the right star."""
     try:
         return label if not hip or resolve_hip(label, None) == hip else f"HIP {hip}"
     except UnknownStarError:

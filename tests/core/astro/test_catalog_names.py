@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from starcal.astro.catalog import HIPPARCOS_EPOCH_JD_TT, read_csv, read_os_bsc
-from starcal.astro.names import resolve_hip
+from starcal.astro.names import display_name, names_table, resolve_hip
 from starcal.astro.stars import default_catalog, resolve_targets
 from starcal.errors import InputError, UnknownStarError
 
@@ -21,6 +21,16 @@ def test_polaris_by_every_name(name):
                                       ("α² CVn", 63125), ("alpha2 CVn", 63125), ("北极二", 72607)])
 def test_common_bright_stars(name, hip):
     assert resolve_hip(name) == hip
+
+
+def test_every_display_name_names_its_own_star_back():
+    """A label the planner sends and the server resolves must be the same star: two Hipparcos
+    stars are both "Sabik" in the names table (η Oph, η Ser); only one can keep the name."""
+    wrong = {hip: display_name(hip) for hip in names_table()
+             if resolve_hip(display_name(hip)) != hip}
+    assert not wrong
+    assert (display_name(84012), display_name(89962)) == ("Sabik", "η Ser")
+    assert resolve_hip("η Ser") == 89962
 
 
 def test_unknown_name_lists_close_matches():

@@ -33,11 +33,13 @@ from fastapi import FastAPI  # noqa: E402
 from fastapi.testclient import TestClient  # noqa: E402
 from sqlalchemy import select, text  # noqa: E402
 from starcal.api import errors  # noqa: E402
-from starcal.api.routes import exports, history  # noqa: E402
+from starcal.api.routes import exports  # noqa: E402
+from starcal.api.routes import history as history_routes  # noqa: E402
 from starcal.api.security import make_token  # noqa: E402
 from starcal.db import models as m  # noqa: E402
 from starcal.db.base import Base  # noqa: E402
 from starcal.db.session import Database  # noqa: E402
+from starcal.services import history  # noqa: E402
 
 PG_URL = "postgresql+psycopg://postgres@127.0.0.1:5432/test"
 KEY = "bench-history-secret-key-0123456789abcdef"
@@ -82,7 +84,7 @@ def bench_engine(label: str, url: str, n_sessions: int, repeat: int) -> None:
     app.state.database = db
     app.state.secret_key = KEY
     errors.install(app)
-    app.include_router(history.router)
+    app.include_router(history_routes.router)
     app.include_router(exports.router)
     client = TestClient(app)
     client.headers["Authorization"] = "Bearer " + make_token(KEY, 1, "obs1", 3600)

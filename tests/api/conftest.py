@@ -66,8 +66,9 @@ def make_api(url: str, data_dir, engine: str, **settings) -> Api:
     from fastapi.testclient import TestClient
     from starcal.api.app import create_app
     from starcal.api.security import make_token
+    from starcal.db import audit as audit_db
     from starcal.db import models as m
-    from starcal.db import repo
+    from starcal.db import users
     from starcal.db.bootstrap import bootstrap
     from starcal.db.migrate import upgrade
 
@@ -76,15 +77,15 @@ def make_api(url: str, data_dir, engine: str, **settings) -> Api:
     db = Database(url)
     upgrade(url)
     with db.session() as s:  # admin first, with the cached hash (bootstrap then leaves it)
-        repo.create(s, None, m.User(username="admin", role="admin", full_name="Administrator",
+        audit_db.create(s, None, m.User(username="admin", role="admin", full_name="Administrator",
                                     password_hash=password_hash(PASSWORDS["admin"])))
     bootstrap(db, admin_password=PASSWORDS["admin"], catalog_max_mag=TEST_CATALOG_MAX_MAG,
               migrate=False)
     with db.session() as s:
-        ids = {"admin": repo.get_user_by_name(s, "admin").id}
+        ids = {"admin": users.get_user_by_name(s, "admin").id}
         for name, role in (("supervisor", "supervisor"), ("observer", "observer"),
                            ("observer2", "observer")):
-            user = repo.create(s, None, m.User(username=name, role=role,
+            user = audit_db.create(s, None, m.User(username=name, role=role,
                                                password_hash=password_hash(PASSWORDS[name])))
             ids[name] = user.id
     app = create_app(st, db)

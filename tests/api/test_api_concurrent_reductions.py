@@ -18,8 +18,8 @@ import httpx
 import pytest
 from generators.mixed_documents import mixed_documents
 from live_server import serving
-from starcal.api.routes._common import jsonable
 from starcal.reductions import reduce_document
+from starcal.services.common import jsonable
 
 CLIENTS = 8
 ROUNDS = 3

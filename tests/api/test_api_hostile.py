@@ -150,7 +150,7 @@ def test_csv_exports_neutralise_formula_cells(api):
 
 
 def test_unit_neutral():
-    from starcal.api.routes.exports import neutral
+    from starcal.services.exports import neutral
 
     assert [neutral(t) for t in ("=1", "+1", "-1", "@a", "\t1", "\r1", "ok", "a=b", "")] == [
         "'=1", "'+1", "'-1", "'@a", "'\t1", "'\r1", "ok", "a=b", ""]

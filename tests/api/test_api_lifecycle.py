@@ -15,7 +15,7 @@ from types import SimpleNamespace
 import pytest
 from generators.arc_truth import make_night
 from starcal.db import models as m
-from starcal.db import repo
+from starcal.db import users
 
 BASE = "/api/v1/sessions"
 _n = itertools.count(1)
@@ -134,7 +134,7 @@ def test_four_eyes_own_session_and_own_station_key(api, night):
     # are minted through the API is the accounts' business)
     with api.database.session() as s:
         sup = SimpleNamespace(user_id=api.users["supervisor"], username="supervisor", api_key_id=None)
-        row, key = repo.create_api_key(s, sup, s.get(m.User, api.users["observer"]), "station 9",
+        row, key = users.create_api_key(s, sup, s.get(m.User, api.users["observer"]), "station 9",
                                        scope="account")  # it reduces too, not only ingests
         prefix = row.prefix
         s.commit()

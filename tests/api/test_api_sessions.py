@@ -192,9 +192,9 @@ def test_reduction_failing_midway_stores_nothing(api, night, monkeypatch):
                     headers=api.h("observer")).raise_for_status()
     before_audit = count(api, m.AuditEntry)
 
-    from starcal.db import repo
+    from starcal.db import reductions as reductions_db
 
-    real_audit = repo.audit
+    real_audit = reductions_db.audit
 
     def failing_audit(db, actor, action, obj, *args, **kwargs):
         if obj.__tablename__ == "reductions":
@@ -202,7 +202,7 @@ def test_reduction_failing_midway_stores_nothing(api, night, monkeypatch):
             raise RuntimeError("disk full")
         return real_audit(db, actor, action, obj, *args, **kwargs)
 
-    monkeypatch.setattr(repo, "audit", failing_audit)
+    monkeypatch.setattr(reductions_db, "audit", failing_audit)
     r = api.client.post(f"{url}/reduce", json={}, headers=api.h("observer"))
     assert r.status_code == 500
     monkeypatch.undo()

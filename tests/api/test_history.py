@@ -22,11 +22,12 @@ from fastapi import FastAPI
 from fastapi.testclient import TestClient
 from sqlalchemy import func, insert, select, text
 from starcal.api import errors
-from starcal.api.routes import history
+from starcal.api.routes import history as history_routes
 from starcal.api.security import make_token
 from starcal.db import models as m
 from starcal.db.base import Base
 from starcal.db.session import Database
+from starcal.services import history
 
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 import synthetic_history as synth  # noqa: E402
@@ -86,7 +87,7 @@ def world(request, tmp_path_factory):
     app.state.database = db
     app.state.secret_key = KEY
     errors.install(app)
-    app.include_router(history.router)
+    app.include_router(history_routes.router)
     client = TestClient(app)
     client.headers["Authorization"] = "Bearer " + make_token(KEY, 1, "obs1", 3600)
     yield client, truth

@@ -11,7 +11,7 @@ import sys
 
 import pytest
 from sqlalchemy import select
-from starcal.db import accounts, repo
+from starcal.db import accounts, users
 from starcal.db import models as m
 from starcal.db.security import verify_password
 from starcal.db.session import Database
@@ -28,14 +28,14 @@ def test_recovery_cli_creates_resets_and_lists(database, db_url):
                      stdin="rescue-pass-1\n")
     assert r.returncode == 0, r.stderr
     with database.session() as s:
-        user = repo.get_user_by_name(s, "rescue")
+        user = users.get_user_by_name(s, "rescue")
         assert user.role == "admin" and verify_password(user.password_hash, "rescue-pass-1")
         generation = user.token_generation
     r = starcal_user("passwd", "rescue", "--json", url=db_url)  # no tty, no stdin flag: generated
     assert r.returncode == 0, r.stderr
     new = json.loads(r.stdout)["password"]
     with database.session() as s:
-        user = repo.get_user_by_name(s, "rescue")
+        user = users.get_user_by_name(s, "rescue")
         assert verify_password(user.password_hash, new) and user.token_generation == generation + 1
         log = s.scalars(select(m.AuditEntry).where(m.AuditEntry.entity == "users",
                                                    m.AuditEntry.entity_id == user.id)).all()
@@ -57,7 +57,7 @@ def test_recovery_cli_refuses_bad_input_with_exit_2(database, db_url, args, stdi
 
 def test_recovery_cli_refuses_an_existing_name(database, db_url):
     with database.session() as s:
-        repo.create_user(s, None, "taken", "taken-pass-1", "observer")
+        users.create_user(s, None, "taken", "taken-pass-1", "observer")
     r = starcal_user("create", "taken", "--password-stdin", url=db_url, stdin="other-pass-1\n")
     assert r.returncode == 2 and "exists" in r.stderr
 
@@ -66,7 +66,7 @@ def test_last_admin_rule_in_the_database_layer(database):
     with database.session() as s:
         for u in s.scalars(select(m.User).where(m.User.role == "admin")):
             u.active = False
-        only = repo.create_user(s, None, "only-admin", "only-admin-1", "admin")
+        only = users.create_user(s, None, "only-admin", "only-admin-1", "admin")
         s.flush()
         with pytest.raises(accounts.LastAdminError):
             accounts.update_user(s, None, only, {"role": "observer"})

@@ -10,8 +10,10 @@ import pytest
 from sqlalchemy import select, text
 from starcal.cli import main
 from starcal.config import get_settings
-from starcal.db import eop_store, repo
+from starcal.db import audit as audit_db
+from starcal.db import eop_store, users
 from starcal.db import models as m
+from starcal.db import reductions as reductions_db
 from starcal.db.base import Base
 
 
@@ -30,17 +32,17 @@ def fill(database) -> None:
     every write audited."""
     when = datetime(2026, 3, 1, 21, 0, 5, 123456, tzinfo=UTC)
     with database.session() as s:
-        obs = repo.create_user(s, None, "obs-backup", "a-long-password-1", "observer", "Ö. Server")
+        obs = users.create_user(s, None, "obs-backup", "a-long-password-1", "observer", "Ö. Server")
         s.flush()
         actor = type("Actor", (), {"user_id": obs.id, "username": obs.username, "api_key_id": None})
-        sess = repo.create(s, actor, m.ObservationSession(
+        sess = audit_db.create(s, actor, m.ObservationSession(
             method="arc_length", observer_id=obs.id, title="night ☾", options={"skip_bad_sightings": False},
             site={"latitude_deg": 30.1, "longitude_deg": 117.2, "height_m": 12.5}, status="draft",
             created_at=when, updated_at=when))
         s.flush()
         ids = []
         for i in range(3):
-            row = repo.create(s, actor, m.Sighting(
+            row = audit_db.create(s, actor, m.Sighting(
                 session_id=sess.id, client_id=f"b-{i}", target="Polaris" if i % 2 == 0 else "HIP 32349",
                 utc=when, azimuth_deg=0.1 + i / 3, elevation_deg=30.0 + 1e-9 * i,
                 raw={"target": "Polaris", "azimuth_deg": 0.1 + i / 3}, created_by_id=obs.id,
@@ -48,10 +50,10 @@ def fill(database) -> None:
             s.flush()
             ids.append(row.id)
         for v in (1, 2):
-            repo.store_reduction(s, actor, sess, {"v": v}, {"method": "arc_length", "value": 0.1 * v,
+            reductions_db.store_reduction(s, actor, sess, {"v": v}, {"method": "arc_length", "value": 0.1 * v,
                                                             "provenance": {"eop": None}}, ids)
         eop_store.store_upload(s, actor, "finals2000A.data", "41684.00 I  0.1\n", "tiny", 41684.0, 41684.0)
-        repo.update(s, actor, sess, {"status": "approved", "approved_reduction_version": 2,
+        audit_db.update(s, actor, sess, {"status": "approved", "approved_reduction_version": 2,
                                      "approved_report_sha256": "ab" * 32}, action="status:approved")
 
 
@@ -86,7 +88,7 @@ def test_backup_and_restore_round_trip(database, cli_env, tmp_path):
     with database.session() as s:  # afterwards: audit and sightings deleted, a user added
         s.execute(text("DELETE FROM audit_log"))
         s.execute(text("DELETE FROM sightings"))
-        repo.create_user(s, None, "late-comer", "another-password-1", "observer")
+        users.create_user(s, None, "late-comer", "another-password-1", "observer")
     assert contents(database) != before
     database.dispose()
     code, out, err = run("restore", str(file))

@@ -11,9 +11,13 @@ from sqlalchemy import func, select
 from sqlalchemy.exc import IntegrityError
 from starcal.astro.catalog import read_os_bsc
 from starcal.astro.stars import default_catalog
+from starcal.db import audit as adb
+from starcal.db import catalogs, sightings
 from starcal.db import models as m
-from starcal.db import repo, sightings
+from starcal.db import reductions as rdb
+from starcal.db import sessions as sessions_db
 from starcal.db.security import hash_password, verify_password
+from starcal.db.sessions import HistoryFilter
 from starcal.exchange import SightingIn
 
 _n = itertools.count()
@@ -27,13 +31,13 @@ class Actor:
 @pytest.fixture(scope="module")
 def people(database):
     with database.session() as s:
-        obs = repo.create(s, None, m.User(username="obs", role="observer", password_hash="x"))
-        sup = repo.create(s, None, m.User(username="sup", role="supervisor", password_hash="x"))
+        obs = adb.create(s, None, m.User(username="obs", role="observer", password_hash="x"))
+        sup = adb.create(s, None, m.User(username="sup", role="supervisor", password_hash="x"))
         return Actor(obs), Actor(sup)
 
 
 def new_session(s, actor, **kw) -> m.ObservationSession:
-    return repo.create(s, actor, m.ObservationSession(method=kw.pop("method", "arc_length"),
+    return adb.create(s, actor, m.ObservationSession(method=kw.pop("method", "arc_length"),
                                                       observer_id=actor.user_id, options={}, **kw))
 
 
@@ -43,11 +47,11 @@ def test_sightings_round_trip_exactly(database, people):
            "elevation_deg": 45.000000000000014, "temperature_c": -3.25, "client_id": "a"}
     with database.session() as s:
         sess = new_session(s, obs)
-        (row, stored), = repo.add_sightings(s, obs, sess, [(SightingIn.model_validate(raw), raw)])
+        (row, stored), = sightings.add_sightings(s, obs, sess, [(SightingIn.model_validate(raw), raw)])
         assert stored
         sid = sess.id
     with database.session() as s:
-        got = repo.list_sightings(s, sid)[0]
+        got = sightings.list_sightings(s, sid)[0]
         assert got.raw == raw
         assert got.azimuth_deg == 0.1 + 0.2 and got.elevation_deg == 45.000000000000014
         assert got.utc == datetime(2024, 5, 1, 20, 0, 0, 123456, tzinfo=UTC)
@@ -81,10 +85,10 @@ def test_add_sightings_dedupes_batch_and_stored(database, people):
     items = [(SightingIn.model_validate(r), r) for r in rows]
     with database.session() as s:
         sess = new_session(s, obs)
-        out = repo.add_sightings(s, obs, sess, items)
+        out = sightings.add_sightings(s, obs, sess, items)
         assert [st for _, st in out] == [True, True, True, False, False]
         assert out[3][0]["id"] == out[0][0]["id"] and out[4][0]["id"] == out[1][0]["id"]
-        again = repo.add_sightings(s, obs, sess, items[:2])
+        again = sightings.add_sightings(s, obs, sess, items[:2])
         assert [st for _, st in again] == [False, False]
         assert [r.id for r, _ in again] == [out[0][0]["id"], out[1][0]["id"]]
         entries = s.scalars(select(m.AuditEntry).where(
@@ -93,7 +97,7 @@ def test_add_sightings_dedupes_batch_and_stored(database, people):
         assert entries[0].entity_id == out[0][0]["id"] and entries[0].action == "create"
         assert entries[0].after == {"session_id": sess.id, "count": 3,
                                     "ids": [r["id"] for r, _ in out[:3]]}
-        assert [r.azimuth_deg for r in repo.list_sightings(s, sess.id)] == [0.0, 1.0, 2.0]
+        assert [r.azimuth_deg for r in sightings.list_sightings(s, sess.id)] == [0.0, 1.0, 2.0]
 
 
 def test_exclusion_flags_never_touch_the_reading(database, people):
@@ -101,34 +105,34 @@ def test_exclusion_flags_never_touch_the_reading(database, people):
     raw = {"target": "Deneb", "azimuth_deg": 33.3, "elevation_deg": 55.5}
     with database.session() as s:
         sess = new_session(s, obs)
-        (row, _), = repo.add_sightings(s, obs, sess, [(SightingIn.model_validate(raw), raw)])
+        (row, _), = sightings.add_sightings(s, obs, sess, [(SightingIn.model_validate(raw), raw)])
         sighting = s.get(m.Sighting, row["id"])
-        repo.set_exclusion(s, sup, sighting, True, "star behind a cloud")
+        sightings.set_exclusion(s, sup, sighting, True, "star behind a cloud")
         sid = sighting.id
     with database.session() as s:
         got = s.get(m.Sighting, sid)
         assert (got.excluded, got.exclusion_reason, got.excluded_by_id) == (True, "star behind a cloud",
                                                                               sup.user_id)
         assert (got.azimuth_deg, got.elevation_deg, got.raw) == (33.3, 55.5, raw)
-        entry = repo.list_audit(s, "sightings", sid)[0]
+        entry = adb.list_audit(s, "sightings", sid)[0]
         assert entry.action == "exclude" and entry.username == "sup"
         assert entry.before["excluded"] is False and entry.after["excluded"] is True
-        doc = repo.session_document(s, s.get(m.ObservationSession, got.session_id), [got])
+        doc = sessions_db.session_document(s, s.get(m.ObservationSession, got.session_id), [got])
         assert doc["sightings"][0] == {**raw, "excluded": True, "exclusion_reason": "star behind a cloud"}
 
 
 def test_session_document_fills_default_meteo_and_site(database, people):
     obs, _ = people
     with database.session() as s:
-        site = repo.create(s, obs, m.Site(name=f"site-{next(_n)}", latitude_deg=30.5, longitude_deg=114.3,
+        site = adb.create(s, obs, m.Site(name=f"site-{next(_n)}", latitude_deg=30.5, longitude_deg=114.3,
                                           height_m=25.0))
-        bp = repo.create(s, obs, m.BasePoint(name=f"bp-{next(_n)}", latitude_deg=30.51, longitude_deg=114.31))
+        bp = adb.create(s, obs, m.BasePoint(name=f"bp-{next(_n)}", latitude_deg=30.51, longitude_deg=114.31))
         sess = new_session(s, obs, site_id=site.id, base_point_id=bp.id, temperature_c=8.0,
                            pressure_hpa=1010.0, eop={"dut1_s": -0.1})
         raw = [{"target": "Vega", "azimuth_deg": 1.0, "elevation_deg": 40.0, "temperature_c": 9.5},
                {"target": "Vega", "azimuth_deg": 2.0, "elevation_deg": 41.0}]
-        repo.add_sightings(s, obs, sess, [(SightingIn.model_validate(r), r) for r in raw])
-        doc = repo.session_document(s, sess, repo.list_sightings(s, sess.id), {"faces": "both"})
+        sightings.add_sightings(s, obs, sess, [(SightingIn.model_validate(r), r) for r in raw])
+        doc = sessions_db.session_document(s, sess, sightings.list_sightings(s, sess.id), {"faces": "both"})
     assert doc["site"] == {"latitude_deg": 30.5, "longitude_deg": 114.3, "height_m": 25.0,
                            "approximate": False}
     assert (doc["known_latitude_deg"], doc["known_longitude_deg"]) == (30.51, 114.31)
@@ -140,8 +144,8 @@ def test_session_document_fills_default_meteo_and_site(database, people):
 def test_catalog_round_trip_is_exact(database):
     cat = default_catalog(2.0)
     with database.session() as s:
-        row = repo.store_catalog(s, None, cat, f"bright-{next(_n)}", "hipparcos2")
-        back = repo.catalog_from_db(s, row.id)
+        row = catalogs.store_catalog(s, None, cat, f"bright-{next(_n)}", "hipparcos2")
+        back = catalogs.catalog_from_db(s, row.id)
     assert row.n_stars == len(cat) == len(back)
     for name in ("hip", "ra_rad", "dec_rad", "pmra_cosdec_masyr", "pmdec_masyr", "parallax_mas", "mag"):
         a, b = getattr(cat, name), getattr(back, name)
@@ -154,19 +158,19 @@ def test_search_stars_by_name_hip_and_sky_box(database, data_dir):
     text = path.read_text(encoding="utf-8")
     cat, _names = read_os_bsc(text, "osbsc")
     with database.session() as s:
-        row = repo.store_catalog(s, None, cat, f"osbsc-{next(_n)}", "os-bsc")
+        row = catalogs.store_catalog(s, None, cat, f"osbsc-{next(_n)}", "os-bsc")
         cid = row.id
-        polaris = repo.search_stars(s, cid, q="Polaris")
+        polaris = catalogs.search_stars(s, cid, q="Polaris")
         assert [x.hip for x in polaris] == [11767]
-        assert [x.hip for x in repo.search_stars(s, cid, q="alpha UMi")] == [11767]  # names table
-        assert [x.hip for x in repo.search_stars(s, cid, hip=32349)] == [32349]       # Sirius
-        box = repo.search_stars(s, cid, ra_min_deg=350, ra_max_deg=10, dec_min_deg=-10, dec_max_deg=10,
+        assert [x.hip for x in catalogs.search_stars(s, cid, q="alpha UMi")] == [11767]  # names table
+        assert [x.hip for x in catalogs.search_stars(s, cid, hip=32349)] == [32349]       # Sirius
+        box = catalogs.search_stars(s, cid, ra_min_deg=350, ra_max_deg=10, dec_min_deg=-10, dec_max_deg=10,
                                 limit=1000)
         assert box and all((x.ra_deg >= 350 or x.ra_deg <= 10) and -10 <= x.dec_deg <= 10 for x in box)
         ra, dec = np.degrees(cat.ra_rad), np.degrees(cat.dec_rad)
         want = int(np.sum(((ra >= 350) | (ra <= 10)) & (dec >= -10) & (dec <= 10)))
         assert len(box) == want
-        bright = repo.search_stars(s, cid, mag_max=0.5, limit=1000)
+        bright = catalogs.search_stars(s, cid, mag_max=0.5, limit=1000)
         assert len(bright) == int(np.sum(cat.mag <= 0.5))
         assert [x.mag for x in bright] == sorted(x.mag for x in bright)  # brightest first
 
@@ -175,24 +179,24 @@ def test_history_filters_and_latest_versions(database, people):
     obs, sup = people
     t0 = datetime(2023, 6, 1, 21, tzinfo=UTC)
     with database.session() as s:
-        inst = repo.create(s, sup, m.Instrument(kind="theodolite", serial=f"T-{next(_n)}"))
+        inst = adb.create(s, sup, m.Instrument(kind="theodolite", serial=f"T-{next(_n)}"))
         sessions = [new_session(s, obs, instrument_id=inst.id, started_at=t0 + timedelta(days=d))
                     for d in (0, 1, 2)]
         for sess, versions in zip(sessions, (1, 2, 0), strict=True):
             for v in range(versions):
-                repo.store_reduction(s, obs, sess, {"v": v}, {"provenance": {"v": v}, "value": v}, [])
+                rdb.store_reduction(s, obs, sess, {"v": v}, {"provenance": {"v": v}, "value": v}, [])
         ids = [x.id for x in sessions]
     with database.session() as s:
-        flt = repo.HistoryFilter(instrument_id=inst.id)
-        assert [x.id for x in repo.list_sessions(s, flt)] == ids[::-1]
-        flt = repo.HistoryFilter(instrument_id=inst.id, date_from=date(2023, 6, 2), date_to=date(2023, 6, 2))
-        assert [x.id for x in repo.list_sessions(s, flt)] == [ids[1]]
-        all_red = repo.list_reductions(s, repo.HistoryFilter(instrument_id=inst.id))
+        flt = HistoryFilter(instrument_id=inst.id)
+        assert [x.id for x in sessions_db.list_sessions(s, flt)] == ids[::-1]
+        flt = HistoryFilter(instrument_id=inst.id, date_from=date(2023, 6, 2), date_to=date(2023, 6, 2))
+        assert [x.id for x in sessions_db.list_sessions(s, flt)] == [ids[1]]
+        all_red = rdb.list_reductions(s, HistoryFilter(instrument_id=inst.id))
         assert len(all_red) == 3
-        latest = repo.list_reductions(s, repo.HistoryFilter(instrument_id=inst.id), latest_only=True)
+        latest = rdb.list_reductions(s, HistoryFilter(instrument_id=inst.id), latest_only=True)
         assert sorted((r.session_id, r.version) for r, _ in latest) == [(ids[0], 1), (ids[1], 2)]
         assert {r.provenance["v"] for r, _ in latest} == {0, 1}
-        assert repo.next_reduction_version(s, ids[1]) == 3
+        assert rdb.next_reduction_version(s, ids[1]) == 3
 
 
 def test_check_constraints_refuse_bad_enums(database):

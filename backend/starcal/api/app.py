@@ -153,7 +153,7 @@ log = logging.getLogger("starcal")
 
 
 def _warm_history(database: Database) -> None:
-    from .routes.history import warm_cache
+    from ..db.history import warm_cache
 
     t0 = time.perf_counter()
     try:

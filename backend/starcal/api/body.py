@@ -15,8 +15,8 @@ from fastapi import Request
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from .. import jsontext
+from ..schemas import text_problem
 from .errors import ApiError
-from .schemas import text_problem
 
 _CONSTANT = re.compile(rb'"([^"\\]{1,64})"\s*:\s*(-?Infinity|NaN)')
 
@@ -114,3 +114,10 @@ class BodyLimit:
                     "headers": [(b"content-type", b"application/json"),
                                 (b"content-length", str(len(body)).encode())]})
         await send({"type": "http.response.body", "body": body})
+
+
+async def json_body(request: Request) -> Any:
+    """:func:`read_json` as a dependency, so a route doing blocking work can be a plain ``def``
+    (run in the threadpool) and still read its body strictly. Declare it after the
+    credentials, so an unauthenticated request is refused before its body is read."""
+    return await read_json(request)

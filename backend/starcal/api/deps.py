@@ -30,7 +30,7 @@ from sqlalchemy.orm import Session
 
 from ..config import Settings
 from ..db import models as m
-from ..db import repo
+from ..db import users
 from ..db.base import utcnow
 from ..db.security import hash_api_key, same_hash, split_api_key
 from ..db.session import Database
@@ -105,7 +105,7 @@ def current_principal(
     """The caller, from a bearer token or a station key; 401 otherwise."""
     if api_key:
         prefix = split_api_key(api_key.strip())
-        row = repo.api_key_by_prefix(db, prefix) if prefix else None
+        row = users.api_key_by_prefix(db, prefix) if prefix else None
         if row is None or row.revoked_at is not None or not same_hash(row.key_hash, hash_api_key(
                 api_key.strip())):
             raise unauthorized("station key unknown or revoked: ask a supervisor for a new one")

@@ -18,6 +18,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from ..errors import InputError, Problem
 from ..exchange import field_path, type_message
+from ..services.errors import ApiError, conflict, forbidden, not_found  # noqa: F401  (re-exported)
 
 log = logging.getLogger("starcal.api")
 
@@ -29,28 +30,6 @@ class ErrorItem(BaseModel):
 
 class ErrorBody(BaseModel):
     detail: list[ErrorItem]
-
-
-class ApiError(InputError):
-    """An input error with its HTTP status (401, 403, 404, 409, 413, 422)."""
-
-    def __init__(self, status: int, message: str, field: str | None = None,
-                 problems: list[Problem] | None = None, headers: dict | None = None):
-        super().__init__(message, field, problems)
-        self.status = status
-        self.headers = headers
-
-
-def not_found(what: str, ident: object, field: str | None = "id") -> ApiError:
-    return ApiError(404, f"no {what} with id {ident}", field)
-
-
-def conflict(message: str, field: str | None = None) -> ApiError:
-    return ApiError(409, message, field)
-
-
-def forbidden(message: str) -> ApiError:
-    return ApiError(403, message, None)
 
 
 def unauthorized(message: str = "sign in: send a bearer token (POST /api/v1/auth/token) or a "

@@ -22,7 +22,7 @@ from sqlalchemy.orm import Session
 from starlette.concurrency import run_in_threadpool
 
 from ..config import Settings
-from ..db import accounts, repo
+from ..db import accounts, users
 from ..db.security import dummy_hash, verify_password
 from .errors import ApiError
 from .throttle import Throttle
@@ -42,7 +42,7 @@ class Account:
 def lookup(db: Session, username: str) -> Account | None:
     """The account named ``username``; the transaction ends before the slow password check,
     so a waiting sign-in holds no connection (PostgreSQL pool) and no writer lock (SQLite)."""
-    user = repo.get_user_by_name(db, username)
+    user = users.get_user_by_name(db, username)
     found = None if user is None else Account(user.id, user.username, bool(user.active),
                                               user.password_hash, user.token_generation or 0)
     db.rollback()

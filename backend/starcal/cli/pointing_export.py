@@ -52,7 +52,7 @@ def from_database(session_id: int) -> str:
 
     from ..astro.stars import default_catalog
     from ..config import get_settings
-    from ..db import eop_store, repo
+    from ..db import catalogs, eop_store, sessions, sightings
     from ..db import models as m
     from ..db.session import Database
     from ..exchange import Document, problems_from_validation
@@ -66,9 +66,9 @@ def from_database(session_id: int) -> str:
             s = db.get(m.ObservationSession, session_id)
             if s is None:
                 raise InputError(f"no session {session_id} in the database", "SESSION")
-            raw = repo.session_document(db, s, repo.list_sightings(db, s.id))
+            raw = sessions.session_document(db, s, sightings.list_sightings(db, s.id))
             row = db.get(m.StarCatalog, s.catalog_id) if s.catalog_id is not None else None
-            catalog = repo.catalog_from_db(db, row.id) if row is not None and not row.is_default else None
+            catalog = catalogs.catalog_from_db(db, row.id) if row is not None and not row.is_default else None
             if catalog is None and settings.catalog_max_mag != 6.5:
                 catalog = default_catalog(settings.catalog_max_mag)
             upload = eop_store.active_upload(db)

@@ -89,7 +89,7 @@ def _report(out: dict, text: str, password: str, generated: bool, as_json: bool)
 
 
 def run_create(args: argparse.Namespace) -> int:
-    from ..db import accounts, repo
+    from ..db import accounts, users
     from ..errors import InputError
 
     accounts.check_new_credentials(args.username, None)
@@ -98,10 +98,10 @@ def run_create(args: argparse.Namespace) -> int:
     db = _database()
     try:
         with db.session() as s:
-            if repo.get_user_by_name(s, args.username) is not None:
+            if users.get_user_by_name(s, args.username) is not None:
                 raise InputError(f"user {args.username!r} exists: use `starcal user passwd`",
                                  "username")
-            user = repo.create_user(s, _Cli(), args.username, password, args.role, args.full_name)
+            user = users.create_user(s, _Cli(), args.username, password, args.role, args.full_name)
             s.flush()
             out = _row(user)
     finally:
@@ -111,13 +111,13 @@ def run_create(args: argparse.Namespace) -> int:
 
 
 def run_passwd(args: argparse.Namespace) -> int:
-    from ..db import accounts, repo
+    from ..db import accounts, users
     from ..errors import InputError
 
     db = _database()
     try:
         with db.session() as s:
-            user = repo.get_user_by_name(s, args.username)
+            user = users.get_user_by_name(s, args.username)
             if user is None:
                 raise InputError(f"no user {args.username!r}: see `starcal user list`", "username")
             password, generated = _password(args)

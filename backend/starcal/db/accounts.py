@@ -1,6 +1,6 @@
 """Account rules the API and the CLI share: token revocation, the last admin, sign-in audit.
 
-Like :mod:`starcal.db.repo`, functions take an open session and never commit.
+Like every ``starcal.db`` resource module, functions take an open session and never commit.
 """
 
 from __future__ import annotations
@@ -13,8 +13,8 @@ from sqlalchemy.orm import Session
 
 from ..errors import InputError
 from . import models as m
+from .audit import audit, snapshot
 from .base import utcnow
-from .repo import audit, snapshot
 from .security import MIN_PASSWORD_LENGTH, hash_password
 
 #: changes of a user that end every token issued before them

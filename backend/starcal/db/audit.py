@@ -79,3 +79,17 @@ def update(db: Session, actor: Any, obj: Any, changes: dict[str, Any], action: s
     db.flush()
     audit(db, actor, action, obj, before)
     return obj
+
+
+def session_trail(db: Session, session_id: int) -> Sequence[m.AuditEntry]:
+    """Audit entries of a session, its sightings and its reductions, oldest first."""
+    from sqlalchemy import and_, or_
+
+    A = m.AuditEntry
+    sighting_ids = select(m.Sighting.id).where(m.Sighting.session_id == session_id)
+    reduction_ids = select(m.Reduction.id).where(m.Reduction.session_id == session_id)
+    return db.scalars(select(A).where(or_(
+        and_(A.entity == "sessions", A.entity_id == session_id),
+        and_(A.entity == "sightings", A.entity_id.in_(sighting_ids)),
+        and_(A.entity == "reductions", A.entity_id.in_(reduction_ids)),
+    )).order_by(A.at, A.id)).all()

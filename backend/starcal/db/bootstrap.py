@@ -4,8 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from . import catalogs, users
 from . import models as m
-from . import repo
 from .migrate import upgrade
 from .security import generate_password
 from .session import Database
@@ -25,16 +25,16 @@ def bootstrap(db: Database, *, admin_password: str | None, catalog_max_mag: floa
     if migrate:
         upgrade(db.url)
     with db.session() as s:
-        cat = repo.default_catalog_row(s)
+        cat = catalogs.default_catalog_row(s)
         loaded = cat is None
         if cat is None:
-            cat = repo.ensure_default_catalog(s, catalog_max_mag)
+            cat = catalogs.ensure_default_catalog(s, catalog_max_mag)
         generated = None
         created = False
-        if repo.get_user_by_name(s, "admin") is None:
+        if users.get_user_by_name(s, "admin") is None:
             password = admin_password or generate_password()
             generated = None if admin_password else password
-            repo.create_user(s, None, "admin", password, "admin", full_name="Administrator")
+            users.create_user(s, None, "admin", password, "admin", full_name="Administrator")
             created = True
         s.flush()
         return BootstrapResult(cat.id, loaded, created, generated)

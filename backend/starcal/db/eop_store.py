@@ -14,6 +14,7 @@ import hashlib
 import json
 import os
 import tempfile
+from collections.abc import Sequence
 from pathlib import Path
 from typing import Any
 
@@ -82,7 +83,7 @@ def store_upload(db: Session, actor: Any, filename: str, content: str, descripti
                       created_at=now, activated_at=now)
     db.add(row)
     db.flush()
-    from .repo import audit
+    from .audit import audit
 
     audit(db, actor, "create", row)
     return row
@@ -90,7 +91,7 @@ def store_upload(db: Session, actor: Any, filename: str, content: str, descripti
 
 def activate(db: Session, actor: Any, row: m.EopUpload) -> m.EopUpload:
     """Put an earlier upload back in use (a rollback), audited with the one it replaces."""
-    from .repo import audit, snapshot
+    from .audit import audit, snapshot
 
     before = upload_ref(active_upload(db))
     row.activated_at = utcnow()
@@ -125,3 +126,9 @@ def install(row: m.EopUpload, eop_dir: Path) -> None:
     source = materialize(row, eop_dir / "uploads") / USER_FILE_NAME
     install_user_file(source, eop_dir, original_name=f"{row.filename} (upload {row.id}, sha256 "
                                                      f"{row.sha256[:12]})")
+
+
+def list_uploads(db: Session) -> Sequence[m.EopUpload]:
+    """Every upload without its file content, newest first."""
+    return db.scalars(select(m.EopUpload).options(defer(m.EopUpload.content))
+                      .order_by(m.EopUpload.id.desc())).all()

@@ -2,7 +2,7 @@
 and who may not approve (four eyes).
 
 - :func:`capture_context`: the site, base point, catalog, Earth-orientation source and
-  options as they stand when the session is submitted; :func:`repo.session_document`
+  options as they stand when the session is submitted; :func:`~starcal.db.sessions.session_document`
   reads this snapshot while it is set, so later edits of the register change nothing.
 - :func:`register_changed`: whether the register has moved on since the snapshot.
 - :func:`approvable_reduction`: the newest stored reduction, if it used exactly the
@@ -22,7 +22,7 @@ from sqlalchemy.orm import Session
 from . import models as m
 from .base import utcnow
 from .eop_store import active_upload, upload_ref
-from .repo import instrument_camera
+from .sessions import instrument_camera
 
 _SITE_FIELDS = ("name", "latitude_deg", "longitude_deg", "height_m", "approximate")
 _BASE_POINT_FIELDS = ("name", "latitude_deg", "longitude_deg", "height_m", "sigma_latitude_arcsec",

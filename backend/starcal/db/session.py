@@ -140,3 +140,15 @@ class Database:
 
     def dispose(self) -> None:
         self.engine.dispose()
+
+
+def reachable(database: Database) -> bool:
+    """True when the database answers ``SELECT 1`` (any failure: not reachable)."""
+    from sqlalchemy import text
+
+    try:
+        with database.engine.connect() as conn:
+            conn.execute(text("SELECT 1"))
+    except Exception:  # any failure means "not reachable" here, reported, not raised
+        return False
+    return True

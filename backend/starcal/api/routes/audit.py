@@ -6,10 +6,11 @@ from typing import Annotated
 
 from fastapi import APIRouter, Query
 
-from ...db import repo
+from ...db import audit as audit_log
+from ...schemas import AuditOut
 from ..deps import DbSession, Supervisor
 from ..errors import ERROR_RESPONSES
-from ..schemas import AuditOut, QueryId
+from ..params import QueryId
 
 router = APIRouter(prefix="/api/v1/audit", tags=["audit"], responses=ERROR_RESPONSES)
 
@@ -21,4 +22,4 @@ def list_audit(
     entity_id: QueryId = None,
     limit: Annotated[int, Query(ge=1, le=1000)] = 200, offset: Annotated[int, Query(ge=0)] = 0,
 ) -> list:
-    return list(repo.list_audit(db, entity, entity_id, limit, offset))
+    return list(audit_log.list_audit(db, entity, entity_id, limit, offset))

@@ -5,24 +5,22 @@ from __future__ import annotations
 from typing import Annotated
 
 from fastapi import APIRouter, Query
-from sqlalchemy import select
 
-from ...astro.catalog import read_csv, read_os_bsc
+from ...db import catalogs
 from ...db import models as m
-from ...db import repo
-from ...errors import InputError, Problem
-from ...registry_names import registry_name
-from ..deps import CurrentUser, DbSession, Supervisor, commit
-from ..errors import ERROR_RESPONSES, ApiError, conflict
-from ..schemas import CatalogImport, CatalogOut, PathId, StarOut, text_problem
-from ._common import get_or_404
+from ...schemas import CatalogImport, CatalogOut, StarOut
+from ...services import registers as service
+from ...services.common import get_or_404
+from ..deps import CurrentUser, DbSession, Supervisor
+from ..errors import ERROR_RESPONSES
+from ..params import PathId
 
 router = APIRouter(prefix="/api/v1/catalogs", tags=["catalogs"], responses=ERROR_RESPONSES)
 
 
 @router.get("", response_model=list[CatalogOut])
 def list_catalogs(who: CurrentUser, db: DbSession) -> list[m.StarCatalog]:
-    return list(db.scalars(select(m.StarCatalog).order_by(m.StarCatalog.id)))
+    return list(catalogs.list_catalogs(db))
 
 
 @router.get("/{catalog_id}", response_model=CatalogOut)
@@ -43,32 +41,12 @@ def search_stars(
     limit: Annotated[int, Query(ge=1, le=1000)] = 50, offset: Annotated[int, Query(ge=0)] = 0,
 ) -> list[m.Star]:
     """Stars brightest first; a box with ``ra_min_deg > ra_max_deg`` crosses 0h."""
-    get_or_404(db, m.StarCatalog, catalog_id, "catalog")
-    bad = text_problem(q)
-    if bad:
-        raise ApiError(422, bad[1], "q")
-    return list(repo.search_stars(db, catalog_id, q=q, hip=hip, ra_min_deg=ra_min_deg,
-                                  ra_max_deg=ra_max_deg, dec_min_deg=dec_min_deg,
-                                  dec_max_deg=dec_max_deg, mag_max=mag_max, limit=limit, offset=offset))
+    return service.search_stars(db, catalog_id, q=q, hip=hip, ra_min_deg=ra_min_deg, ra_max_deg=ra_max_deg,
+                                dec_min_deg=dec_min_deg, dec_max_deg=dec_max_deg, mag_max=mag_max,
+                                limit=limit, offset=offset)
 
 
 @router.post("", response_model=CatalogOut, status_code=201)
 def import_catalog(body: CatalogImport, who: Supervisor, db: DbSession) -> m.StarCatalog:
     """Import a catalog file: the StarCal CSV or the OS-BSC fixed-width format."""
-    name = registry_name(body.name)
-    for (other,) in db.execute(select(m.StarCatalog.name)):
-        if registry_name(other) == name:
-            raise conflict(f"a catalog named {other!r} exists (names are compared after Unicode "
-                           "NFKC normalisation)", "name")
-    try:
-        if body.format == "csv":
-            cat = read_csv(body.content, name)
-        else:
-            cat, _names = read_os_bsc(body.content, name)
-    except InputError as exc:
-        raise InputError.collect([Problem(f"content: {p.field}" if p.field else "content", p.message)
-                                  for p in exc.problems]) from None
-    row = repo.store_catalog(db, who, cat, name, body.format,
-                             description=body.description or None)
-    commit(db)
-    return row
+    return service.import_catalog(db, who, body.name, body.format, body.content, body.description)

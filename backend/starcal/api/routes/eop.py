@@ -12,15 +12,14 @@ from __future__ import annotations
 from pathlib import Path
 
 from fastapi import APIRouter, Request
-from sqlalchemy import select
-from sqlalchemy.orm import defer
 
 from ...db import eop_store
 from ...db import models as m
-from ..deps import Admin, CurrentUser, DbSession, Supervisor, commit
+from ...schemas import EopUploadIn, EopUploadOut
+from ...services.common import commit, get_or_404
+from ..deps import Admin, CurrentUser, DbSession, Supervisor
 from ..errors import ERROR_RESPONSES, ApiError
-from ..schemas import EopUploadIn, EopUploadOut, PathId
-from ._common import get_or_404
+from ..params import PathId
 
 router = APIRouter(prefix="/api/v1/eop", tags=["eop"], responses=ERROR_RESPONSES)
 
@@ -35,9 +34,7 @@ def _out(row: m.EopUpload, active: m.EopUpload | None) -> EopUploadOut:
 def list_uploads(who: CurrentUser, db: DbSession) -> list[EopUploadOut]:
     """Every upload, newest first; ``active`` marks the one in use."""
     active = eop_store.active_upload(db)
-    rows = db.scalars(select(m.EopUpload).options(defer(m.EopUpload.content))
-                      .order_by(m.EopUpload.id.desc()))
-    return [_out(r, active) for r in rows]
+    return [_out(r, active) for r in eop_store.list_uploads(db)]
 
 
 @router.post("", response_model=EopUploadOut, status_code=201)

@@ -19,7 +19,6 @@ from typing import Annotated, Literal
 from astropy.time import Time
 from fastapi import APIRouter, Depends, Query, Request
 from pydantic import BaseModel, ConfigDict, Field, field_validator
-from sqlalchemy.orm import Session
 
 from ...astro.places import Site
 from ...astro.refraction import Meteo, standard_atmosphere
@@ -29,10 +28,10 @@ from ...planning import (
     plan_arc_length,
     plan_equal_altitude,
 )
+from ...services.context import end_lookups, eop_in_use
 from ...standards import DEFAULT_RULE_SET, load_rule_set
 from ..deps import DbSession, current_principal
 from ..errors import ERROR_RESPONSES
-from ._common import end_lookups, eop_in_use
 
 router = APIRouter(prefix="/api/v1", tags=["planner"])
 
@@ -135,9 +134,9 @@ def plan_get(params: Annotated[PlanIn, Query()], request: Request, db: DbSession
     return _plan(params, _eop_dir(request, db))
 
 
-def _eop_dir(request: Request, db: Session):
+def _eop_dir(request: Request, db: DbSession):
     """The directory of the EOP upload in use, the database's as for reductions (None: the
     bundled table); the lookup's transaction ends before the plan is computed."""
-    _upload, eop_dir = eop_in_use(request, db)
+    _upload, eop_dir = eop_in_use(request.app.state, db)
     end_lookups(db)
     return eop_dir

@@ -14,34 +14,22 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-import numpy as np
 from fastapi import APIRouter, Request
-from pydantic import BaseModel, ConfigDict, Field, ValidationError, model_validator
-from sqlalchemy.orm import Session
-from starlette.concurrency import run_in_threadpool
+from pydantic import BaseModel, Field, model_validator
 
-from ...db import models as m
-from ...db import repo
-from ...errors import InputError
-from ...exchange import Document, parse_document, problems_from_validation
+from ...ranges import MAX_ID
 from ...reductions import pointing_model as pm
-from ...reductions import pointing_session as ps
-from .. import stored_pointing_models as pointing_models
+from ...schemas import Strict
+from ...services import pointing as service
 from ..deps import CurrentUser, DbSession
-from ..errors import ERROR_RESPONSES, ApiError
-from ..schemas import MAX_ID
-from ._common import end_lookups, get_or_404, jsonable, reduction_context
+from ..errors import ERROR_RESPONSES
 
 router = APIRouter(prefix="/api/v1/pointing", tags=["pointing"], responses=ERROR_RESPONSES)
 
 Term = Literal["IA", "IE", "CA", "NPAE", "AN", "AW", "TF", "TX", "HECE"]
 
 
-class _Strict(BaseModel):
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
-
-
-class PointingFitIn(_Strict):
+class PointingFitIn(Strict):
     tpoint: str | None = Field(default=None, max_length=2_000_000,
                                description="Text of a TPOINT ALTAZ file")
     document: dict[str, Any] | None = Field(default=None,
@@ -69,7 +57,7 @@ class PointingFitIn(_Strict):
         return self
 
 
-class PointingCorrectIn(_Strict):
+class PointingCorrectIn(Strict):
     model: dict[str, float] | None = Field(default=None,
                                            description="{term: arcsec}, e.g. a fit report's terms")
     pointing_model_id: int | None = Field(default=None, ge=1, le=MAX_ID,
@@ -87,70 +75,15 @@ class PointingCorrectOut(BaseModel):
     pointing_model_name: str | None = None
 
 
-def _session_document(request: Request, db: Session, session_id: int) -> tuple[Document, Any]:
-    s = get_or_404(db, m.ObservationSession, session_id, "session")
-    sightings = repo.list_sightings(db, s.id)
-    if not sightings:
-        raise ApiError(422, "the session has no sightings yet", "session_id")
-    raw = repo.session_document(db, s, sightings)
-    try:
-        doc = Document.model_validate(raw)
-    except ValidationError as exc:
-        raise InputError.collect(problems_from_validation(exc)) from None
-    return doc, reduction_context(request, db, s.catalog_id)
-
-
-def _fit(body: PointingFitIn, doc: Document | None, ctx) -> dict:
-    common = {"iterate": body.iterate, "clip_sigma": body.clip_sigma,
-              "correlation_limit": body.correlation_limit, "fixed": body.fixed}
-    if body.tpoint is not None:
-        return ps.fit_tpoint_text(body.tpoint, body.terms, excluded=body.excluded or (),
-                                  azimuth_convention=body.azimuth_convention, **common)
-    return ps.fit_document(doc, ctx, body.terms, excluded=body.excluded, **common)
-
-
 @router.post("/fit", response_model=dict[str, Any])
-async def fit(body: PointingFitIn, request: Request, who: CurrentUser, db: DbSession) -> dict:
+def fit(body: PointingFitIn, request: Request, who: CurrentUser, db: DbSession) -> dict:
     """Fit the model; the report equals ``starcal pointing fit --json``. Nothing is stored."""
-    doc, ctx = None, None
-    if body.document is not None:
-        try:
-            doc = parse_document(body.document)
-        except InputError as exc:
-            for p in exc.problems:
-                p.field = f"document.{p.field}" if p.field else "document"
-            raise
-        ctx = reduction_context(request, db, None)
-    elif body.session_id is not None:
-        doc, ctx = _session_document(request, db, body.session_id)
-    end_lookups(db)
-    report = await run_in_threadpool(_fit, body, doc, ctx)
-    if body.session_id is not None:  # so a model stored from this report can say where it came from
-        report["source"]["session_id"] = body.session_id
-    return jsonable(report)
+    return service.fit(request.app.state, db, body)
 
 
 @router.post("/correct", response_model=PointingCorrectOut)
 def correct(body: PointingCorrectIn, who: CurrentUser, db: DbSession) -> PointingCorrectOut:
     """Readings corrected by a model (raw → ideal), arrays in, arrays out: the model inline
     (``model``) or stored (``pointing_model_id``), exactly one of them."""
-    if (body.model is None) == (body.pointing_model_id is None):
-        raise ApiError(422, "give exactly one of model ({term: arcsec}) or pointing_model_id (a stored "
-                            "model)", "pointing_model_id" if body.model is not None else "model")
-    if len(body.azimuth_deg) != len(body.elevation_deg):
-        raise ApiError(422, f"{len(body.azimuth_deg)} azimuths but {len(body.elevation_deg)} "
-                            "elevations: give one of each per reading", "elevation_deg")
-    stored = None
-    if body.pointing_model_id is not None:
-        stored = pointing_models.resolve(db, body.pointing_model_id, "pointing_model_id")
-        model = ps.check_model(stored.terms, "pointing_model_id")
-    else:
-        model = ps.check_model(body.model, "model")
-    az, el = pm.correct_readings(np.radians(body.azimuth_deg), np.radians(body.elevation_deg), model)
-    bad = np.flatnonzero(~(np.isfinite(az) & np.isfinite(el)))
-    if bad.size:
-        raise ApiError(422, "the model diverges at this elevation (tan E, sec E near the zenith): "
-                            "correct readings below 89.9°", f"elevation_deg[{int(bad[0])}]")
-    return PointingCorrectOut(azimuth_deg=np.degrees(az).tolist(), elevation_deg=np.degrees(el).tolist(),
-                              model=model, pointing_model_id=stored.id if stored else None,
-                              pointing_model_name=stored.name if stored else None)
+    return PointingCorrectOut(**service.correct(db, body.model, body.pointing_model_id, body.azimuth_deg,
+                                                body.elevation_deg))

@@ -8,16 +8,11 @@ from __future__ import annotations
 
 from fastapi import APIRouter, Request
 from fastapi.responses import PlainTextResponse
-from pydantic import ValidationError
 
-from ...db import models as m
-from ...db import repo
-from ...errors import InputError
-from ...exchange import Document, problems_from_validation
+from ...services import pointing as service
 from ..deps import CurrentUser, DbSession
 from ..errors import ERROR_RESPONSES
-from ..schemas import PathId
-from ._common import get_or_404, reduction_context
+from ..params import PathId
 
 router = APIRouter(prefix="/api/v1/exports", tags=["exports"], responses=ERROR_RESPONSES)
 
@@ -28,15 +23,6 @@ router = APIRouter(prefix="/api/v1/exports", tags=["exports"], responses=ERROR_R
 def session_tpoint(session_id: PathId, request: Request, who: CurrentUser,
                    db: DbSession) -> PlainTextResponse:
     """The session's face-left time-angle points: computed observed place, then the reading."""
-    from ...reductions.tpoint_export import time_angle_tpoint
-
-    s = get_or_404(db, m.ObservationSession, session_id, "session")
-    raw = repo.session_document(db, s, repo.list_sightings(db, s.id))
-    try:
-        doc = Document.model_validate(raw)
-    except ValidationError as exc:
-        raise InputError.collect(problems_from_validation(exc)) from None
-    caption = f"StarCal session {s.id}" + (f" {s.title}" if s.title else "")
-    text = time_angle_tpoint(doc, reduction_context(request, db, s.catalog_id), caption)
+    text, sid = service.tpoint_file(request.app.state, db, session_id)
     return PlainTextResponse(text, headers={
-        "Content-Disposition": f'attachment; filename="session-{s.id}.tpoint"'})
+        "Content-Disposition": f'attachment; filename="session-{sid}.tpoint"'})

@@ -11,8 +11,9 @@ from typing import Any
 from sqlalchemy.orm import Session
 
 from ..db import models as m
+from ..db.pointing_models import get_pointing_model
+from ..ranges import MAX_ID
 from .errors import ApiError
-from .schemas import MAX_ID
 
 #: the option (reduce) and body field (correct) naming a stored model
 OPTION = "pointing_model_id"
@@ -24,7 +25,7 @@ def resolve(db: Session, ident: Any, field: str, instrument_id: int | None = Non
     if isinstance(ident, bool) or not isinstance(ident, int) or not 1 <= ident <= MAX_ID:
         raise ApiError(422, "give the id of a stored pointing model (a positive integer; "
                             "GET /api/v1/instruments/{id}/pointing-models lists them)", field)
-    row = db.get(m.PointingModel, ident)
+    row = get_pointing_model(db, ident)
     if row is None:
         raise ApiError(422, f"no pointing model with id {ident}", field)
     if instrument_id is not None and row.instrument_id != instrument_id:
@@ -88,11 +89,15 @@ def apply_to_document(db: Session, data: Any) -> m.PointingModel | None:
 
 def record_in_report(report: dict[str, Any], row: m.PointingModel) -> dict[str, Any]:
     """The report of a reduction made with a stored model says which one (id, name)."""
-    info = provenance(row)
+    return record_info(report, provenance(row))
+
+
+def record_info(report: dict[str, Any], info: dict[str, Any]) -> dict[str, Any]:
+    """:func:`record_in_report` with the model's :func:`provenance` read already."""
     if isinstance(report.get("pointing_model"), dict):
         report["pointing_model"]["stored_model"] = info
     if isinstance(report.get("options"), dict):
-        report["options"][OPTION] = row.id
+        report["options"][OPTION] = info["id"]
     if isinstance(report.get("provenance"), dict):
         report["provenance"]["pointing_model"] = info
     return report

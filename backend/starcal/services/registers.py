@@ -1,0 +1,187 @@
+"""The registers: sites, base points, instruments, campaigns and star catalogs.
+
+Names are unique after Unicode NFKC normalisation (:func:`starcal.registry_names.registry_name`);
+a base point is astronomical, or geodetic with both components of the deflection of the
+vertical (ξ, η) that convert it; one component alone is refused.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from sqlalchemy.orm import Session
+
+from ..astro.catalog import read_csv, read_os_bsc
+from ..db import audit as audit_log
+from ..db import catalogs, registers
+from ..db import models as m
+from ..db import sessions as session_store
+from ..db.base import utcnow
+from ..errors import InputError, Problem
+from ..registry_names import registry_name
+from ..schemas import INSTRUMENT_LIMIT_FIELDS, CampaignOut, both_or_neither_deflection, text_problem
+from .common import check_references, commit, get_or_404
+from .errors import ApiError, conflict
+
+_ONE_COMPONENT = ("give both components of the deflection of the vertical (deflection_xi_arcsec and "
+                  "deflection_eta_arcsec) for geodetic coordinates, or neither for astronomical ones")
+
+
+def unique_name(db: Session, model: type, name: str | None, what: str,
+                own_id: int | None = None) -> str | None:
+    """The name as stored (:func:`registry_name`); 409 when another row has the same one."""
+    if name is None:
+        return None
+    name = registry_name(name)
+    if not name:
+        raise ApiError(422, f"give the {what} a name that is not only white space", "name")
+    for other_id, other in registers.names_with_ids(db, model):
+        if other_id != own_id and registry_name(other) == name:
+            raise conflict(f"a {what} named {other!r} exists (names are compared after Unicode "
+                           "NFKC normalisation)", "name")
+    return name
+
+
+def create(db: Session, who: Any, row: Any) -> Any:
+    audit_log.create(db, who, row)
+    commit(db)
+    return row
+
+
+def update(db: Session, who: Any, row: Any, values: dict[str, Any]) -> Any:
+    audit_log.update(db, who, row, values)
+    commit(db)
+    return row
+
+
+# --- sites and base points ------------------------------------------------------------------
+
+def create_site(db: Session, who: Any, values: dict[str, Any]) -> m.Site:
+    name = unique_name(db, m.Site, values.get("name"), "site")
+    return create(db, who, m.Site(**{**values, "name": name}, created_at=utcnow()))
+
+
+def patch_site(db: Session, who: Any, site_id: int, values: dict[str, Any]) -> m.Site:
+    row = get_or_404(db, m.Site, site_id, "site")
+    if "name" in values:
+        values["name"] = unique_name(db, m.Site, values["name"], "site", row.id)
+    return update(db, who, row, values)
+
+
+def _check_site(db: Session, site_id: int | None) -> None:
+    if site_id is not None and registers.get_row(db, m.Site, site_id) is None:
+        raise ApiError(422, f"no site with id {site_id}", "site_id")
+
+
+def create_base_point(db: Session, who: Any, values: dict[str, Any]) -> m.BasePoint:
+    name = unique_name(db, m.BasePoint, values.get("name"), "base point")
+    _check_site(db, values.get("site_id"))
+    one = both_or_neither_deflection(values.get("deflection_xi_arcsec"), values.get("deflection_eta_arcsec"))
+    if one:
+        raise ApiError(422, _ONE_COMPONENT, one)
+    return create(db, who, m.BasePoint(**{**values, "name": name}, created_at=utcnow()))
+
+
+def patch_base_point(db: Session, who: Any, base_point_id: int, values: dict[str, Any]) -> m.BasePoint:
+    """``values``: the fields sent (a null deflection component clears it: astronomical again)."""
+    row = get_or_404(db, m.BasePoint, base_point_id, "base point")
+    if "name" in values:
+        values["name"] = unique_name(db, m.BasePoint, values["name"], "base point", row.id)
+    _check_site(db, values.get("site_id"))
+    one = both_or_neither_deflection(values.get("deflection_xi_arcsec", row.deflection_xi_arcsec),
+                                     values.get("deflection_eta_arcsec", row.deflection_eta_arcsec))
+    if one:
+        raise ApiError(422, _ONE_COMPONENT, one)
+    return update(db, who, row, values)
+
+
+# --- instruments ----------------------------------------------------------------------------
+
+def create_instrument(db: Session, who: Any, values: dict[str, Any]) -> m.Instrument:
+    if registers.instrument_by_serial(db, values["serial"]) is not None:
+        raise conflict(f"an instrument with serial {values['serial']!r} exists", "serial")
+    return create(db, who, m.Instrument(**values, created_at=utcnow()))
+
+
+def patch_instrument(db: Session, who: Any, instrument_id: int, values: dict[str, Any]) -> m.Instrument:
+    """``values``: the fields sent; a null clears a limit, other nulls are left out."""
+    row = get_or_404(db, m.Instrument, instrument_id, "instrument")
+    changes = {k: v for k, v in values.items() if v is not None or k in INSTRUMENT_LIMIT_FIELDS}
+    return update(db, who, row, changes)
+
+
+# --- campaigns ------------------------------------------------------------------------------
+
+def campaign_out(db: Session, row: m.Campaign) -> CampaignOut:
+    out = CampaignOut.model_validate(row)
+    out.session_ids = session_store.session_ids_of_campaign(db, row.id)
+    return out
+
+
+def _check_campaign(db: Session, values: dict, row: m.Campaign | None = None) -> None:
+    check_references(db, values)
+    start = values.get("starts_on", row.starts_on if row else None)
+    end = values.get("ends_on", row.ends_on if row else None)
+    if start and end and end < start:
+        raise ApiError(422, "the campaign ends before it starts", "ends_on")
+    name = values.get("name")
+    if name is not None:
+        other = registers.campaign_by_name(db, name)
+        if other is not None and (row is None or other.id != row.id):
+            raise conflict(f"a campaign named {name!r} exists", "name")
+
+
+def list_campaigns(db: Session) -> list[CampaignOut]:
+    return [campaign_out(db, r) for r in registers.list_rows(db, m.Campaign)]
+
+
+def get_campaign(db: Session, campaign_id: int) -> CampaignOut:
+    return campaign_out(db, get_or_404(db, m.Campaign, campaign_id, "campaign"))
+
+
+def create_campaign(db: Session, who: Any, values: dict[str, Any]) -> CampaignOut:
+    _check_campaign(db, values)
+    row = create(db, who, m.Campaign(**values, created_by_id=who.user_id, created_at=utcnow()))
+    return campaign_out(db, row)
+
+
+def patch_campaign(db: Session, who: Any, campaign_id: int, values: dict[str, Any]) -> CampaignOut:
+    row = get_or_404(db, m.Campaign, campaign_id, "campaign")
+    if values.get("notes", "") is None:
+        values["notes"] = ""
+    if values.get("name", "") is None:
+        values.pop("name")
+    _check_campaign(db, values, row)
+    return campaign_out(db, update(db, who, row, values))
+
+
+# --- star catalogs --------------------------------------------------------------------------
+
+def search_stars(db: Session, catalog_id: int, **query: Any) -> list[m.Star]:
+    """Stars brightest first; a box with ``ra_min_deg > ra_max_deg`` crosses 0h."""
+    get_or_404(db, m.StarCatalog, catalog_id, "catalog")
+    bad = text_problem(query.get("q"))
+    if bad:
+        raise ApiError(422, bad[1], "q")
+    return list(catalogs.search_stars(db, catalog_id, **query))
+
+
+def import_catalog(db: Session, who: Any, name: str, fmt: str, content: str,
+                   description: str | None) -> m.StarCatalog:
+    """Import a catalog file: the StarCal CSV or the OS-BSC fixed-width format."""
+    name = registry_name(name)
+    for other in catalogs.catalog_names(db):
+        if registry_name(other) == name:
+            raise conflict(f"a catalog named {other!r} exists (names are compared after Unicode "
+                           "NFKC normalisation)", "name")
+    try:
+        if fmt == "csv":
+            cat = read_csv(content, name)
+        else:
+            cat, _names = read_os_bsc(content, name)
+    except InputError as exc:
+        raise InputError.collect([Problem(f"content: {p.field}" if p.field else "content", p.message)
+                                  for p in exc.problems]) from None
+    row = catalogs.store_catalog(db, who, cat, name, fmt, description=description or None)
+    commit(db)
+    return row

@@ -26,11 +26,12 @@ from pydantic import (
     field_validator,
 )
 
-from . import jsontext
+from . import jsontext, methods
 from .errors import InputError, Problem
 
 FORMAT = "starcal-observations/1"
-Method = Literal["arc_length", "time_angle", "equal_altitude"]
+#: the registered reduction methods (:mod:`starcal.methods`)
+Method = Literal[methods.names()]
 
 
 #: instants and dates outside these years are typing errors, not observations

@@ -29,6 +29,34 @@ def _cheap_argon2() -> None:
 
 _cheap_argon2()
 
+
+def _check_every_report_against_the_published_schema() -> None:
+    """Every report a reduction of this suite produces through the API is also checked against
+    docs/schemas/starcal-report-1.json by an independent validator (jsonschema-rs), besides
+    the server's own pydantic check: a report the schema would refuse fails its test."""
+    import json
+    from pathlib import Path
+
+    import jsonschema_rs
+    from starcal.services import reports
+
+    path = Path(__file__).parents[2] / "docs" / "schemas" / "starcal-report-1.json"
+    schema = json.loads(path.read_text())
+    validator = jsonschema_rs.validator_for(schema)
+    server_check = reports.validated
+
+    def validated(report: dict) -> dict:
+        report = server_check(report)
+        errors = [f"{'/'.join(map(str, e.instance_path))}: {e.message}"
+                  for e in validator.iter_errors(report)]
+        assert not errors, f"report outside starcal-report/1: {errors[:5]}"
+        return report
+
+    reports.validated = validated
+
+
+_check_every_report_against_the_published_schema()
+
 PASSWORDS = {
     "admin": "admin-secret-1",
     "supervisor": "super-secret-1",

@@ -38,7 +38,7 @@ from .strict_json import harden_router
 #: router modules under starcal.api.routes, included in this order under their own prefixes
 ROUTERS = (
     "health", "auth", "sessions", "reductions", "catalogs", "instruments", "sites", "eop",
-    "campaigns", "audit", "pointing", "pointing_models",
+    "campaigns", "audit", "pointing", "pointing_models", "methods",
     "planner",
     "history", "review", "exports", "tpoint_export",
 )

@@ -24,29 +24,19 @@ from sqlalchemy import Float, String, cast, exists, func, select, type_coerce
 from sqlalchemy.dialects.postgresql import JSONB
 from sqlalchemy.orm import Session, aliased
 
+from .. import methods
 from ..standards import control as robust
 from .base import UTCDateTime
 from .models import SESSION_STATUSES, Campaign, Instrument, ObservationSession, Reduction, Site, User
 
 #: Sessions counted by default: returned and draft sessions are not calibrations.
 DEFAULT_STATUSES = ("submitted", "approved")
+#: the methods whose results are personal equations (graded by a rule set)
+PE_METHODS = methods.of_kind("personal_equation")
 
-#: report keys read per reduction (name → JSON path in the report)
-REPORT_NUMBERS = {
-    "pointing_error_arcsec": ("pointing_error_arcsec",),
-    "sigma_arcsec": ("sigma_arcsec",),
-    "n_pairs": ("n_pairs",),
-    "mean_daz_cos_el_arcsec": ("mean_daz_cos_el_arcsec",),
-    "mean_del_arcsec": ("mean_del_arcsec",),
-    "sigma_daz_cos_el_arcsec": ("sigma_daz_cos_el_arcsec",),
-    "sigma_del_arcsec": ("sigma_del_arcsec",),
-    "n": ("n",),
-    "personal_equation_s": ("personal_equation_s",),
-    "sigma_personal_equation_s": ("sigma_personal_equation_s",),
-    "n_groups": ("n_groups",),
-    "sigma_longitude_s": ("sigma_longitude_s",),
-    "sigma_latitude_arcsec": ("sigma_latitude_arcsec",),
-}
+#: report keys read per reduction (name → JSON path in the report): every method's history
+#: numbers, from the registry
+REPORT_NUMBERS = {name: (name,) for name in methods.report_numbers()}
 REPORT_STRINGS = {
     "report_grade": ("grade",),
     "rule_set_grade": ("rule_set", "grade"),
@@ -256,13 +246,16 @@ def load_rows(db: Session, flt: Filters) -> list[Row]:
     rows = [Row(r[0], _utc(r[1]), r[2], r[3], r[4], r[5], r[6], r[7], r[8], r[9], r[10], cached[keys[r[9]]])
             for r in base]
     if flt.grade:  # a grade is a personal-equation requirement: pointing results have none
-        rows = [r for r in rows if r.method != "equal_altitude" or r.grade == flt.grade]
+        rows = [r for r in rows if r.method not in PE_METHODS or r.grade == flt.grade]
     return rows
 
 
 
-LIMIT_COLUMNS = ("arc_pointing_error_max_arcsec", "arc_sigma_max_arcsec", "ta_daz_cos_el_rms_max_arcsec",
-                 "ta_del_rms_max_arcsec", "pe_rule_set", "pe_grade")
+#: the instrument columns that limit the series of the pointing methods, and the rule set and grade
+#: of the personal equation
+LIMIT_COLUMNS = (*dict.fromkeys(c for _, ser in methods.pointing_series().values()
+                                for c in (ser.abs_limit_column, ser.sigma_limit_column, ser.rms_limit_column)
+                                if c), "pe_rule_set", "pe_grade")
 
 
 def instrument_limits(db: Session, ids: Iterable[int | None]) -> dict[int, dict]:

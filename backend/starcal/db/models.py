@@ -32,11 +32,12 @@ from sqlalchemy import (
 )
 from sqlalchemy.orm import Mapped, mapped_column, relationship, validates
 
+from .. import methods
 from .base import Base, UTCDateTime, utcnow
 
 ROLES = ("observer", "supervisor", "admin")
 INSTRUMENT_KINDS = ("phototheodolite", "total_station", "theodolite", "telescope", "other")
-METHODS = ("arc_length", "time_angle", "equal_altitude")
+METHODS = methods.names()  # the registry's (:mod:`starcal.methods`)
 SESSION_STATUSES = ("draft", "submitted", "approved", "returned")
 CAMPAIGN_PHASES = ("pre", "post")
 API_KEY_SCOPES = ("ingest", "read", "account")

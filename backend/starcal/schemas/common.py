@@ -10,8 +10,10 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 from pydantic_core import PydanticCustomError
 
+from .. import methods
+
 Role = Literal["observer", "supervisor", "admin"]
-Method = Literal["arc_length", "time_angle", "equal_altitude"]
+Method = Literal[methods.names()]  # the registry's (:mod:`starcal.methods`)
 Status = Literal["draft", "submitted", "approved", "returned"]
 InstrumentKind = Literal["phototheodolite", "total_station", "theodolite", "telescope", "other"]
 

@@ -12,10 +12,12 @@ from typing import Any
 
 from sqlalchemy.orm import Session
 
+from .. import methods
 from ..db import catalogs, eop_store
 from ..db import models as m
 from ..errors import InputError
-from ..reductions import ReductionContext, reduce_document
+from ..reductions import ReductionContext
+from . import reports
 from .common import jsonable
 from .errors import ApiError
 
@@ -72,20 +74,25 @@ def end_lookups(db: Session) -> None:
 
 
 def run_reduction(doc: Any, ctx: ReductionContext) -> dict:
-    """``reduce_document`` with every failure answered as 4xx (the input could not be reduced).
+    """The method's reducer (from the registry, :mod:`starcal.methods`) with every failure
+    answered as 4xx (the input could not be reduced); the report validated as its method's
+    model (``starcal-report/1``).
 
     The report's provenance names the EOP upload in use (``eop_upload``: id, file name,
     SHA-256; absent while no upload is in use and only the bundled table serves, so the
     report equals ``starcal reduce``'s)."""
+    spec = methods.get(doc.method)
+    if spec is None:
+        raise InputError(f"unknown method {doc.method!r}", "method")
     try:
-        report = _with_upload(reduce_document(doc, ctx), ctx)
+        report = _with_upload(spec.reduce(doc, ctx), ctx)
     except InputError:
         raise
     except Exception as exc:  # a reduction that cannot proceed on this input is the input's problem
         log.exception("reduction failed")
         raise ApiError(422, f"the reduction could not be computed from this input "
                             f"({type(exc).__name__}: {exc})", "sightings") from None
-    return jsonable(report)
+    return reports.validated(jsonable(report))
 
 
 def _with_upload(report: dict, ctx: ReductionContext) -> dict:

@@ -14,15 +14,17 @@ from typing import Any
 
 from sqlalchemy.orm import Session
 
+from .. import methods
 from ..db import history as q
+from . import reports
 from .errors import ApiError
 from .review import session_bundle
 
 SIGHTING_COLUMNS = ("id", "client_id", "target", "utc", "azimuth_deg", "elevation_deg", "temperature_c",
                     "pressure_hpa", "relative_humidity", "wavelength_um", "face", "group", "pair",
                     "excluded", "exclusion_reason", "excluded_by_id", "excluded_at", "created_at")
-#: where each method's per-item rows live in a report, in order of preference
-RESULT_LISTS = ("pairs", "sightings", "groups", "residuals")
+#: where each method's per-item rows live in a report, in order of preference (the registry's)
+RESULT_LISTS = methods.result_lists()
 HISTORY_COLUMNS = ("session_id", "at", "method", "status", "observer_id", "observer", "instrument_id",
                    "instrument", "site_id", "site", "grade", "reduction_version", *q.REPORT_NUMBERS)
 CHECK_COLUMNS = ["rule", "value", "limit", "unit", "passed"]
@@ -64,7 +66,13 @@ def to_csv(columns: list[str] | tuple[str, ...], rows: list[dict] | list[tuple])
 
 
 def result_rows(report: dict) -> tuple[str, list[dict]]:
-    """The report's per-item list (first of RESULT_LISTS present), scalar columns only."""
+    """The report's per-item list: its method's (the registry's ``result_list``, read from the
+    typed report), else the first of RESULT_LISTS present."""
+    spec = methods.get(report.get("method"))
+    if spec is not None and spec.result_list:
+        items = getattr(reports.parse(report), spec.result_list)
+        if items:
+            return spec.result_list, list(items)
     for key in RESULT_LISTS:
         items = report.get(key)
         if isinstance(items, list) and items and all(isinstance(i, dict) for i in items):
@@ -97,10 +105,18 @@ def session_csv(db: Session, who: Any, session_id: int, part: str) -> str:
     if red is None:
         raise ApiError(409, f"session {session_id} has no stored reduction yet: reduce it first", "part")
     if part == "checks":
-        checks = red["report"].get("checks") or []
+        checks = _checks(red["report"])
         return to_csv(columns_of(checks) or CHECK_COLUMNS, checks)
     _key, items = result_rows(red["report"])
     return to_csv(columns_of(items), items)
+
+
+def _checks(report: dict) -> list[dict]:
+    """The rule checks of a report (typed when its method is registered), as JSON dicts."""
+    if methods.get(report.get("method")) is None:
+        return report.get("checks") or []
+    typed = reports.parse(report).checks or []
+    return [c.model_dump(mode="json", exclude_unset=True) for c in typed]
 
 
 def history_rows(db: Session, flt: q.Filters) -> list[tuple]:

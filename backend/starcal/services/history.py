@@ -26,7 +26,7 @@ from datetime import UTC, datetime
 
 from sqlalchemy.orm import Session
 
-from .. import reporting
+from .. import methods, reporting
 from ..db import history as q
 from ..db.history import (  # noqa: F401  (the history API in one place)
     CACHE,
@@ -46,7 +46,9 @@ from .errors import ApiError
 
 __all__ = ["CACHE", "DEFAULT_STATUSES", "Filters", "Row", "load_rows", "names", "warm_cache"]
 
-POINTING_METHODS = ("arc_length", "time_angle")
+#: the methods judged per pointing series, and those whose results are personal equations
+POINTING_METHODS = methods.of_kind("pointing")
+PE_METHODS = q.PE_METHODS
 
 # --- rule-set limits -------------------------------------------------------------------------
 
@@ -71,18 +73,13 @@ def pe_rules(grade: int | None, rule_set: str | None = None) -> PeRules:
 
 # --- verdicts: in specification, in statistical control --------------------------------------
 
-_POINTING_QUANTITIES = {
-    # quantity: (method, value key, sigma key, n key)
-    "arc_delta": ("arc_length", "pointing_error_arcsec", "sigma_arcsec", "n_pairs"),
-    "ta_daz_cos_el": ("time_angle", "mean_daz_cos_el_arcsec", "sigma_daz_cos_el_arcsec", "n"),
-    "ta_del": ("time_angle", "mean_del_arcsec", "sigma_del_arcsec", "n"),
-}
+#: quantity: (method, value key, sigma key, n key), from the registry's pointing series
+_POINTING_QUANTITIES = {quantity: (method, ser.value_key, ser.sigma_key, ser.n_key)
+                        for quantity, (method, ser) in methods.pointing_series().items()}
 #: the instrument columns that limit each quantity: (|value| limit, σ limit, RMS limit)
-_SPEC_COLUMNS = {
-    "arc_delta": ("arc_pointing_error_max_arcsec", "arc_sigma_max_arcsec", None),
-    "ta_daz_cos_el": (None, None, "ta_daz_cos_el_rms_max_arcsec"),
-    "ta_del": (None, None, "ta_del_rms_max_arcsec"),
-}
+_SPEC_COLUMNS = {quantity: (ser.abs_limit_column, ser.sigma_limit_column, ser.rms_limit_column)
+                 for quantity, (_method, ser) in methods.pointing_series().items()}
+
 
 def rms_about_zero(mean: float | None, sigma: float | None, n) -> float | None:
     """RMS of n residuals about zero from their mean and sample σ: √(mean² + σ²·(n−1)/n)."""
@@ -396,8 +393,8 @@ def _pointing(v: View, rows: Sequence[Row] | None = None, with_points: bool = Tr
 
 
 def _pe(v: View, now: datetime, warn_days: int, grade: int | None, with_points: bool = True) -> list[dict]:
-    return pe_series([r for r in v.rows if r.method == "equal_altitude"], now, warn_days, grade, with_points,
-                     [r for r in v.ref if r.method == "equal_altitude"], v.limits, v.min_reference)
+    return pe_series([r for r in v.rows if r.method in PE_METHODS], now, warn_days, grade, with_points,
+                     [r for r in v.ref if r.method in PE_METHODS], v.limits, v.min_reference)
 
 
 def pointing(db: Session, flt: Filters) -> dict:
@@ -410,7 +407,7 @@ def pointing(db: Session, flt: Filters) -> dict:
 
 def personal_equation(db: Session, flt: Filters, now: datetime | None, warn_days: int) -> dict:
     """Personal equations per observer and instrument over time."""
-    flt.method = ["equal_altitude"]
+    flt.method = list(PE_METHODS)
     v = view(db, flt)
     return {"filters": flt.as_dict(), "now": utc_now(now).isoformat(),
             "series": _pe(v, utc_now(now), warn_days, flt.grade), "names": names(db, v.rows)}
@@ -418,7 +415,7 @@ def personal_equation(db: Session, flt: Filters, now: datetime | None, warn_days
 
 def campaigns(db: Session, flt: Filters) -> dict:
     """Pre/post campaign personal-equation pairs and their change."""
-    flt.method = ["equal_altitude"]
+    flt.method = list(PE_METHODS)
     rows = load_rows(db, flt)
     return {"filters": flt.as_dict(), "campaigns": campaign_pairs(db, rows, flt.grade),
             "names": names(db, rows)}
@@ -426,7 +423,7 @@ def campaigns(db: Session, flt: Filters) -> dict:
 
 def expiry(db: Session, flt: Filters, now: datetime | None, warn_days: int) -> dict:
     """Validity (12 months) of each observer × instrument calibration, soonest first."""
-    flt.method = ["equal_altitude"]
+    flt.method = list(PE_METHODS)
     v = view(db, flt)
     series = _pe(v, utc_now(now), warn_days, flt.grade, with_points=False)
     items = [{"observer_id": s["observer_id"], "instrument_id": s["instrument_id"], "grade": s["grade"],

@@ -20,6 +20,7 @@ from typing import Literal
 from fastapi import APIRouter, Query
 from fastapi.responses import JSONResponse, Response
 
+from ...schemas.views import HistoryExportOut, SessionExportOut
 from ...services import exports as service
 from ..deps import CurrentUser, DbSession
 from ..errors import ERROR_RESPONSES
@@ -30,7 +31,8 @@ from ..responses import CSV_DOC, CSVResponse, FastJSONResponse, csv_response
 router = APIRouter(prefix="/api/v1/exports", tags=["exports"], responses=ERROR_RESPONSES)
 
 
-@router.get("/sessions/{session_id}.json", summary="A session with sightings, all reductions and audit")
+@router.get("/sessions/{session_id}.json", response_model=SessionExportOut,
+            summary="A session with sightings, all reductions and audit")
 def session_json(session_id: PathId, who: CurrentUser, db: DbSession) -> JSONResponse:
     return JSONResponse(service.session_json(db, who, session_id), headers={
         "Content-Disposition": f'attachment; filename="starcal-session-{session_id}.json"'})
@@ -50,7 +52,8 @@ def history_csv(flt: HistoryFilters, db: DbSession, _who: CurrentUser) -> Respon
     return csv_response(service.history_csv(db, flt), "starcal-history.csv")
 
 
-@router.get("/history.json", summary="One row per session with its newest reduction's numbers (JSON)")
+@router.get("/history.json", response_model=HistoryExportOut,
+            summary="One row per session with its newest reduction's numbers (JSON)")
 def history_json(flt: HistoryFilters, db: DbSession, _who: CurrentUser,
                  limit: int = Query(100_000, ge=1, le=100_000)) -> JSONResponse:
     return FastJSONResponse(service.history_json(db, flt, limit))

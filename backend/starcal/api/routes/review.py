@@ -20,6 +20,7 @@ from fastapi import APIRouter, Request
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from ...schemas import ReductionOut, SessionOut, SightingOut
+from ...schemas.views import ReviewBundle
 from ...services import review as service
 from ..deps import CurrentUser, DbSession, Supervisor
 from ..errors import ERROR_RESPONSES
@@ -47,7 +48,7 @@ class DecisionIn(BaseModel):
         description="Admins only: why the four-eyes rule is overridden (audited)")
 
 
-@router.get("/sessions/{session_id}", response_model=dict,
+@router.get("/sessions/{session_id}", response_model=ReviewBundle,
             summary="A session with sightings, reductions and audit trail")
 def get_review(session_id: PathId, who: CurrentUser, db: DbSession) -> dict:
     return service.session_bundle(db, session_id, who)

@@ -7,7 +7,7 @@ mountain cannot phone anyone.
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 
 
 @dataclass
@@ -54,14 +54,3 @@ class UnknownStarError(InputError):
             "a Bayer designation ('alpha UMi', 'α UMi') or a Chinese name ('勾陈一').",
             field,
         )
-
-
-@dataclass
-class Warnings:
-    """Warnings gathered while reducing; carried into every report."""
-
-    items: list[str] = field(default_factory=list)
-
-    def add(self, message: str) -> None:
-        if message not in self.items:
-            self.items.append(message)

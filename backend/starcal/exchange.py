@@ -28,6 +28,16 @@ from pydantic import (
 
 from . import jsontext, methods
 from .errors import InputError, Problem
+from .ranges import (
+    ELEVATION_DEG_RANGE,
+    HEIGHT_M_RANGE,
+    LATITUDE_DEG_RANGE,
+    LONGITUDE_DEG_RANGE,
+    PRESSURE_HPA_RANGE,
+    RELATIVE_HUMIDITY_RANGE,
+    TEMPERATURE_C_RANGE,
+    WAVELENGTH_UM_RANGE,
+)
 
 FORMAT = "starcal-observations/1"
 #: the registered reduction methods (:mod:`starcal.methods`)
@@ -72,10 +82,11 @@ class _Strict(BaseModel):
 
 class SiteIn(_Strict):
     latitude_deg: float = Field(
-        ge=-90, le=90, description="Latitude, degrees, north +: astronomical, or geodetic (GNSS) when "
+        **LATITUDE_DEG_RANGE.bounds,
+        description="Latitude, degrees, north +: astronomical, or geodetic (GNSS) when "
         "the deflection of the vertical is given")
-    longitude_deg: float = Field(ge=-180, le=360, description="Longitude, degrees, east +")
-    height_m: float = Field(default=0.0, ge=-500, le=9000, description="Height above WGS84, m")
+    longitude_deg: float = Field(**LONGITUDE_DEG_RANGE.bounds, description="Longitude, degrees, east +")
+    height_m: float = Field(default=0.0, **HEIGHT_M_RANGE.bounds, description="Height above WGS84, m")
     approximate: bool = Field(
         default=False, description="True when the site is only approximate (tablet GNSS, map)"
     )
@@ -98,11 +109,12 @@ class SightingIn(_Strict):
     target: str = Field(min_length=1, max_length=64, description="HIP number or star name")
     utc: UtcInstant | None = Field(default=None, description="Instant of the reading, ISO 8601 UTC")
     azimuth_deg: float = Field(ge=-360, le=720, description="Azimuth as read, north through east")
-    elevation_deg: float = Field(ge=-90, le=90, description="Elevation as read (refracted)")
-    temperature_c: float | None = Field(default=None, ge=-80, le=60)
-    pressure_hpa: float | None = Field(default=None, ge=0, le=1200)
-    relative_humidity: float | None = Field(default=None, ge=0, le=1, description="0..1")
-    wavelength_um: float | None = Field(default=None, ge=0.3, le=30)
+    elevation_deg: float = Field(**ELEVATION_DEG_RANGE.bounds, description="Elevation as read (refracted)")
+    temperature_c: float | None = Field(default=None, **TEMPERATURE_C_RANGE.bounds)
+    pressure_hpa: float | None = Field(default=None, **PRESSURE_HPA_RANGE.bounds)
+    relative_humidity: float | None = Field(default=None, **RELATIVE_HUMIDITY_RANGE.bounds,
+                                            description="0..1")
+    wavelength_um: float | None = Field(default=None, **WAVELENGTH_UM_RANGE.bounds)
     face: Literal["L", "R"] | None = Field(
         default=None,
         description="Face left / face right (default L). Face R: azimuth as read on the circle "
@@ -162,8 +174,8 @@ class Document(_Strict):
     format: Literal["starcal-observations/1"] = FORMAT
     method: Method
     site: SiteIn | None = None
-    known_longitude_deg: float | None = Field(default=None, ge=-180, le=360)
-    known_latitude_deg: float | None = Field(default=None, ge=-90, le=90)
+    known_longitude_deg: float | None = Field(default=None, **LONGITUDE_DEG_RANGE.bounds)
+    known_latitude_deg: float | None = Field(default=None, **LATITUDE_DEG_RANGE.bounds)
     eop: EopIn | None = None
     camera: CameraIn | None = None
     options: dict[str, Any] = Field(default_factory=dict)

@@ -81,6 +81,8 @@ def test_an_unexpected_error_is_a_json_500_with_the_request_id(client, json_log)
     r = client.get("/test/boom", headers={"X-Request-ID": "req-500"})
     assert r.status_code == 500
     assert r.headers["content-type"] == "application/json"
+    assert r.headers["x-content-type-options"] == "nosniff" and r.headers["x-frame-options"] == "DENY"
+    assert "frame-ancestors 'none'" in r.headers["content-security-policy"]
     body = r.json()
     assert body["request_id"] == "req-500" and r.headers["x-request-id"] == "req-500"
     assert body["detail"][0]["message"].startswith("internal server error")

@@ -96,3 +96,21 @@ def test_the_method_list(api):
     assert {x["name"]: x["kind"] for x in r.json()} == {"arc_length": "pointing", "time_angle": "pointing",
                                                          "equal_altitude": "personal_equation"}
     assert api.client.get("/api/v1/methods").status_code == 401
+
+
+def test_planner_and_pointing_inputs_are_strict(api):
+    h = api.h("observer")
+    plan = {"method": "arc_length", "latitude_deg": 30.5, "longitude_deg": 114.3,
+            "start_utc": "2024-03-10T12:00:00Z", "n_stars": 3}
+    r = api.client.post("/api/v1/planner", json={**plan, "latitude": 30.5}, headers=h)
+    assert r.status_code == 422 and [d["field"] for d in r.json()["detail"]] == ["latitude"]
+    r = api.client.post("/api/v1/planner", json={**plan, "latitude_deg": "30.5"}, headers=h)
+    assert r.status_code == 422 and r.json()["detail"][0]["field"] == "latitude_deg"
+    r = api.client.get("/api/v1/planner", params={**plan, "colour": "red"}, headers=h)
+    assert r.status_code == 422 and [d["field"] for d in r.json()["detail"]] == ["colour"]
+    r = api.client.post("/api/v1/pointing/correct", json={"model": {"IA": 10.0}, "azimuth_deg": [10.0],
+                                                         "elevation_deg": [45.0], "extra": 1}, headers=h)
+    assert r.status_code == 422 and [d["field"] for d in r.json()["detail"]] == ["extra"]
+    r = api.client.post("/api/v1/pointing/correct", json={"model": {"IA": 10.0}, "azimuth_deg": ["10"],
+                                                         "elevation_deg": [45.0]}, headers=h)
+    assert r.status_code == 422 and r.json()["detail"][0]["field"] == "azimuth_deg[0]"

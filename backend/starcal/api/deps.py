@@ -33,7 +33,6 @@ from ..db import models as m
 from ..db import users
 from ..db.base import utcnow
 from ..db.security import hash_api_key, same_hash, split_api_key
-from ..db.session import Database
 from .errors import forbidden, unauthorized
 from .scopes import refusal
 from .security import read_token
@@ -67,10 +66,6 @@ class Principal:
 
 def get_settings(request: Request) -> Settings:
     return request.app.state.settings
-
-
-def get_database(request: Request) -> Database:
-    return request.app.state.database
 
 
 def get_db(request: Request) -> Iterator[Session]:

@@ -43,3 +43,9 @@ class SecurityHeaders:
 
 _POLICY = APP_POLICY.encode()
 _OURS = frozenset({b"content-security-policy", *(k for k, _ in COMMON)})
+
+
+def security_headers() -> list[tuple[bytes, bytes]]:
+    """The headers :class:`SecurityHeaders` adds, for an answer written outside it (the
+    last-resort 500 of :class:`starcal.api.request_id.RequestId`, the outermost middleware)."""
+    return [*COMMON, (b"content-security-policy", _POLICY)]

@@ -16,6 +16,7 @@ import re
 import uuid
 
 from ..logs import request_id
+from .headers import security_headers
 
 HEADER = b"x-request-id"
 SANE = re.compile(r"^[A-Za-z0-9._:-]{1,128}$")
@@ -69,7 +70,7 @@ class RequestId:
             body = error_body(rid)
             await send({"type": "http.response.start", "status": 500, "headers": [
                 (b"content-type", b"application/json"), (b"content-length", str(len(body)).encode()),
-                (HEADER, rid.encode())]})
+                (HEADER, rid.encode()), *security_headers()]})
             await send({"type": "http.response.body", "body": body})
         finally:
             request_id.reset(token)

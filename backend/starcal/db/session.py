@@ -73,10 +73,6 @@ def _create_private(path: Path) -> None:
     os.close(fd)
 
 
-def is_sqlite(url: str) -> bool:
-    return make_url(url).get_backend_name() == "sqlite"
-
-
 def make_engine(url: str, *, pool_size: int = 10) -> Engine:
     """An engine for ``url`` with the pragmas StarCal relies on."""
     u = make_url(url)
@@ -122,10 +118,6 @@ class Database:
         self.url = url
         self.engine = engine or make_engine(url)
         self.sessionmaker = sessionmaker(self.engine, expire_on_commit=False, autoflush=True)
-
-    @property
-    def is_sqlite(self) -> bool:
-        return self.engine.dialect.name == "sqlite"
 
     @contextmanager
     def session(self) -> Iterator[Session]:

@@ -9,7 +9,7 @@ from typing import Annotated, Any, Literal
 from pydantic import ConfigDict, Field, field_validator, model_validator
 
 from ..exchange import CalendarDate, CameraIn
-from ..ranges import MAX_ID
+from ..ranges import HEIGHT_M_RANGE, LATITUDE_DEG_RANGE, LONGITUDE_DEG_RANGE, MAX_ID
 from .common import InstrumentKind, Name, Out, Strict
 
 # --- reference data ---------------------------------------------------------------------
@@ -90,18 +90,18 @@ class InstrumentOut(Out):
 
 class SiteCreate(Strict):
     name: str = Name
-    latitude_deg: float = Field(ge=-90, le=90)
-    longitude_deg: float = Field(ge=-180, le=360, description="East +")
-    height_m: float = Field(default=0.0, ge=-500, le=9000)
+    latitude_deg: float = Field(**LATITUDE_DEG_RANGE.bounds)
+    longitude_deg: float = Field(**LONGITUDE_DEG_RANGE.bounds, description="East +")
+    height_m: float = Field(default=0.0, **HEIGHT_M_RANGE.bounds)
     approximate: bool = False
     notes: str = Field(default="", max_length=5000)
 
 
 class SitePatch(Strict):
     name: str | None = Field(default=None, min_length=1, max_length=200)
-    latitude_deg: float | None = Field(default=None, ge=-90, le=90)
-    longitude_deg: float | None = Field(default=None, ge=-180, le=360)
-    height_m: float | None = Field(default=None, ge=-500, le=9000)
+    latitude_deg: float | None = Field(default=None, **LATITUDE_DEG_RANGE.bounds)
+    longitude_deg: float | None = Field(default=None, **LONGITUDE_DEG_RANGE.bounds)
+    height_m: float | None = Field(default=None, **HEIGHT_M_RANGE.bounds)
     approximate: bool | None = None
     notes: str | None = Field(default=None, max_length=5000)
 
@@ -134,9 +134,10 @@ def both_or_neither_deflection(xi: float | None, eta: float | None) -> str | Non
 class BasePointCreate(Strict):
     name: str = Name
     site_id: int | None = Field(default=None, ge=1, le=MAX_ID)
-    latitude_deg: float = Field(ge=-90, le=90, description="Astronomical, or geodetic with ξ, η")
-    longitude_deg: float = Field(ge=-180, le=360, description="East +")
-    height_m: float = Field(default=0.0, ge=-500, le=9000)
+    latitude_deg: float = Field(**LATITUDE_DEG_RANGE.bounds,
+                                description="Astronomical, or geodetic with ξ, η")
+    longitude_deg: float = Field(**LONGITUDE_DEG_RANGE.bounds, description="East +")
+    height_m: float = Field(default=0.0, **HEIGHT_M_RANGE.bounds)
     sigma_latitude_arcsec: float | None = Field(default=None, ge=0, le=3600)
     sigma_longitude_s: float | None = Field(default=None, ge=0, le=3600)
     deflection_xi_arcsec: float | None = _XI
@@ -147,9 +148,9 @@ class BasePointCreate(Strict):
 class BasePointPatch(Strict):
     name: str | None = Field(default=None, min_length=1, max_length=200)
     site_id: int | None = Field(default=None, ge=1, le=MAX_ID)
-    latitude_deg: float | None = Field(default=None, ge=-90, le=90)
-    longitude_deg: float | None = Field(default=None, ge=-180, le=360)
-    height_m: float | None = Field(default=None, ge=-500, le=9000)
+    latitude_deg: float | None = Field(default=None, **LATITUDE_DEG_RANGE.bounds)
+    longitude_deg: float | None = Field(default=None, **LONGITUDE_DEG_RANGE.bounds)
+    height_m: float | None = Field(default=None, **HEIGHT_M_RANGE.bounds)
     sigma_latitude_arcsec: float | None = Field(default=None, ge=0, le=3600)
     sigma_longitude_s: float | None = Field(default=None, ge=0, le=3600)
     deflection_xi_arcsec: float | None = _XI

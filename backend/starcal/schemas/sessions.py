@@ -8,7 +8,13 @@ from typing import Any, Literal
 from pydantic import Field, field_validator
 
 from ..exchange import EopIn, SiteIn, UtcInstant
-from ..ranges import MAX_ID
+from ..ranges import (
+    MAX_ID,
+    PRESSURE_HPA_RANGE,
+    RELATIVE_HUMIDITY_RANGE,
+    TEMPERATURE_C_RANGE,
+    WAVELENGTH_UM_RANGE,
+)
 from .common import Method, Out, Status, Strict, _aware
 
 # --- sessions, sightings, reductions ----------------------------------------------------
@@ -26,10 +32,10 @@ class _SessionFields(Strict):
     campaign_phase: Literal["pre", "post"] | None = None
     eop: EopIn | None = None
     options: dict[str, Any] | None = None
-    temperature_c: float | None = Field(default=None, ge=-80, le=60)
-    pressure_hpa: float | None = Field(default=None, ge=0, le=1200)
-    relative_humidity: float | None = Field(default=None, ge=0, le=1)
-    wavelength_um: float | None = Field(default=None, ge=0.3, le=30)
+    temperature_c: float | None = Field(default=None, **TEMPERATURE_C_RANGE.bounds)
+    pressure_hpa: float | None = Field(default=None, **PRESSURE_HPA_RANGE.bounds)
+    relative_humidity: float | None = Field(default=None, **RELATIVE_HUMIDITY_RANGE.bounds)
+    wavelength_um: float | None = Field(default=None, **WAVELENGTH_UM_RANGE.bounds)
     notes: str | None = Field(default=None, max_length=5000)
     started_at: UtcInstant | None = None
 

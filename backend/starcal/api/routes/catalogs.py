@@ -8,6 +8,7 @@ from fastapi import APIRouter, Query
 
 from ...db import catalogs
 from ...db import models as m
+from ...ranges import DECLINATION_DEG_RANGE
 from ...schemas import CatalogImport, CatalogOut, StarOut
 from ...services import registers as service
 from ...services.common import get_or_404
@@ -35,8 +36,8 @@ def search_stars(
     hip: Annotated[int | None, Query(ge=1, le=10_000_000)] = None,
     ra_min_deg: Annotated[float | None, Query(ge=0, le=360)] = None,
     ra_max_deg: Annotated[float | None, Query(ge=0, le=360)] = None,
-    dec_min_deg: Annotated[float | None, Query(ge=-90, le=90)] = None,
-    dec_max_deg: Annotated[float | None, Query(ge=-90, le=90)] = None,
+    dec_min_deg: Annotated[float | None, Query(**DECLINATION_DEG_RANGE.bounds)] = None,
+    dec_max_deg: Annotated[float | None, Query(**DECLINATION_DEG_RANGE.bounds)] = None,
     mag_max: Annotated[float | None, Query(ge=-2, le=20)] = None,
     limit: Annotated[int, Query(ge=1, le=1000)] = 50, offset: Annotated[int, Query(ge=0)] = 0,
 ) -> list[m.Star]:

@@ -22,12 +22,22 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 
 from ...astro.places import Site
 from ...astro.refraction import Meteo, standard_atmosphere
+from ...exchange import UtcInstant
 from ...planning import (
     ArcPlanOptions,
     EqualAltitudePlanOptions,
     plan_arc_length,
     plan_equal_altitude,
 )
+from ...ranges import (
+    HEIGHT_M_RANGE,
+    LATITUDE_DEG_RANGE,
+    LONGITUDE_DEG_RANGE,
+    PRESSURE_HPA_RANGE,
+    RELATIVE_HUMIDITY_RANGE,
+    TEMPERATURE_C_RANGE,
+)
+from ...schemas import Strict
 from ...services.context import end_lookups, eop_in_use
 from ...standards import DEFAULT_RULE_SET, load_rule_set
 from ..deps import DbSession, current_principal
@@ -55,14 +65,15 @@ def server_time() -> TimeOut:
     return TimeOut(utc=utc.replace("+00:00", "Z"), unix_ms=now_ns / 1e6)
 
 
-class PlanIn(BaseModel):
-    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
+class PlanIn(Strict):
+    """A plan's inputs (the body of ``POST``): strict like every input model, unknown fields
+    refused naming the field."""
 
     method: Literal["arc_length", "equal_altitude"]
-    latitude_deg: float = Field(ge=-90, le=90)
-    longitude_deg: float = Field(ge=-180, le=360, description="East +")
-    height_m: float = Field(default=0.0, ge=-500, le=9000)
-    start_utc: datetime | None = Field(default=None, description="Default: now")
+    latitude_deg: float = Field(**LATITUDE_DEG_RANGE.bounds)
+    longitude_deg: float = Field(**LONGITUDE_DEG_RANGE.bounds, description="East +")
+    height_m: float = Field(default=0.0, **HEIGHT_M_RANGE.bounds)
+    start_utc: UtcInstant | None = Field(default=None, description="Default: now")
     window_s: float = Field(default=3600.0, ge=60, le=6 * 3600)
     n_stars: int | None = Field(default=None, ge=1, le=60, description="Default 12 (arc) / 14 (equal alt.)")
     max_mag: float | None = Field(default=None, ge=-2, le=6.5)
@@ -74,9 +85,9 @@ class PlanIn(BaseModel):
     # equal altitude
     altitude_deg: float = Field(default=45.0, ge=10, le=80)
     min_gap_s: float = Field(default=150.0, ge=0, le=1800)
-    temperature_c: float | None = Field(default=None, ge=-80, le=60)
-    pressure_hpa: float | None = Field(default=None, ge=0, le=1200)
-    relative_humidity: float | None = Field(default=None, ge=0, le=1)
+    temperature_c: float | None = Field(default=None, **TEMPERATURE_C_RANGE.bounds)
+    pressure_hpa: float | None = Field(default=None, **PRESSURE_HPA_RANGE.bounds)
+    relative_humidity: float | None = Field(default=None, **RELATIVE_HUMIDITY_RANGE.bounds)
     grade: Literal[1, 2] = 2
     rule_set: str | None = None
 
@@ -86,6 +97,12 @@ class PlanIn(BaseModel):
         if value is not None and value.tzinfo is None:
             raise ValueError("give the time zone: UTC instants end in 'Z' or '+00:00'")
         return value
+
+
+class PlanQuery(PlanIn):
+    """The same inputs as query parameters (``GET``): text read as numbers, unknown ones refused."""
+
+    model_config = ConfigDict(strict=False)
 
 
 def _plan(body: PlanIn, eop_dir=None) -> dict:
@@ -128,7 +145,7 @@ def plan_post(body: PlanIn, request: Request, db: DbSession, who=Depends(current
 
 
 @router.get("/planner", responses=ERROR_RESPONSES)
-def plan_get(params: Annotated[PlanIn, Query()], request: Request, db: DbSession,
+def plan_get(params: Annotated[PlanQuery, Query()], request: Request, db: DbSession,
              who=Depends(current_principal)) -> dict:
     """The same plan from query parameters (cacheable by URL in the service worker)."""
     return _plan(params, _eop_dir(request, db))

@@ -17,7 +17,7 @@ from typing import Annotated, Any, Literal
 from fastapi import APIRouter, Request
 from pydantic import BaseModel, Field, model_validator
 
-from ...ranges import MAX_ID
+from ...ranges import ELEVATION_DEG_RANGE, MAX_ID
 from ...reductions import pointing_model as pm
 from ...schemas import Strict
 from ...services import pointing as service
@@ -64,7 +64,8 @@ class PointingCorrectIn(Strict):
                                           description="A stored model (instead of model)")
     azimuth_deg: list[float] = Field(min_length=1, max_length=100_000,
                                      description="Readings as read, north through east")
-    elevation_deg: list[Annotated[float, Field(ge=-90, le=90)]] = Field(min_length=1, max_length=100_000)
+    elevation_deg: list[Annotated[float, Field(**ELEVATION_DEG_RANGE.bounds)]] = Field(min_length=1,
+                                                                                   max_length=100_000)
 
 
 class PointingCorrectOut(BaseModel):

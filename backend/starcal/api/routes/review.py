@@ -5,7 +5,7 @@
   session, its sightings and its reductions — visible to every signed-in user, observers
   included (the general ``/api/v1/audit`` listing is for supervisors).
 - ``POST /api/v1/review/sessions/{id}/decision``: approve or return, supervisors only, a
-  comment required. It goes through the sessions router's own status rules, so an
+  comment required. It goes through the sessions service's own status rules, so an
   approved session stays immutable (409) and the audit log records the change.
 - ``POST /api/v1/review/sessions/{id}/sightings/{sighting_id}/exclusion``: a supervisor
   excludes or restores one sighting with a reason (audited) and the session is reduced

@@ -9,8 +9,8 @@ from datetime import UTC, datetime, timedelta
 import pytest
 from sqlalchemy import func, select, text
 from sqlalchemy.exc import IntegrityError
+from starcal.db import audit, sightings
 from starcal.db import models as m
-from starcal.db import repo
 from starcal.exchange import SightingIn
 
 
@@ -22,11 +22,11 @@ class Actor:
 @pytest.fixture(scope="module")
 def observer(database):
     with database.session() as s:
-        return Actor(repo.create(s, None, m.User(username="bulk", role="observer", password_hash="x")))
+        return Actor(audit.create(s, None, m.User(username="bulk", role="observer", password_hash="x")))
 
 
 def _session(s, actor) -> m.ObservationSession:
-    return repo.create(s, actor, m.ObservationSession(method="time_angle", observer_id=actor.user_id,
+    return audit.create(s, actor, m.ObservationSession(method="time_angle", observer_id=actor.user_id,
                                                       options={}))
 
 
@@ -41,13 +41,13 @@ def test_instants_are_stored_as_utc_whatever_the_database_time_zone(database, ob
         if s.get_bind().dialect.name == "postgresql":
             s.execute(text("SET LOCAL TIME ZONE 'America/St_Johns'"))  # UTC−3:30 or −2:30
         sess = _session(s, observer)
-        out = repo.add_sightings(s, observer, sess, _items(3, "tz"))
+        out = sightings.add_sightings(s, observer, sess, _items(3, "tz"))
         s.commit()
         sid = sess.id
     want = datetime(2024, 5, 1, 12, 0, 0, 123456, tzinfo=UTC)
     assert [row["utc"].astimezone(UTC) for row, _ in out] == [want] * 3
     with database.session() as s:
-        got = repo.list_sightings(s, sid)
+        got = sightings.list_sightings(s, sid)
         assert [g.utc for g in got] == [want] * 3
         assert [g.azimuth_deg for g in got] == [0.1 + 0.2 + k for k in range(3)]
         assert {g.elevation_deg for g in got} == {45.000000000000014}
@@ -62,7 +62,7 @@ def test_every_row_is_checked_against_its_session_and_a_failed_batch_leaves_noth
         ghost = m.ObservationSession(id=987654, method="time_angle", observer_id=observer.user_id,
                                      options={})  # never flushed: not in the database
         with pytest.raises(IntegrityError):
-            repo.add_sightings(s, observer, ghost, _items(50, "ghost"))
+            sightings.add_sightings(s, observer, ghost, _items(50, "ghost"))
             s.flush()
         s.rollback()
     with database.session() as s:
@@ -78,7 +78,7 @@ def test_an_unknown_author_is_refused_on_every_row(database, observer):
         sess = _session(s, observer)
         s.commit()
         with pytest.raises(IntegrityError):
-            repo.add_sightings(s, Nobody(), sess, _items(20, "nobody"))
+            sightings.add_sightings(s, Nobody(), sess, _items(20, "nobody"))
             s.flush()
         s.rollback()
         assert s.scalar(select(func.count()).select_from(m.Sighting)
@@ -88,9 +88,9 @@ def test_an_unknown_author_is_refused_on_every_row(database, observer):
 def test_two_batches_in_one_transaction(database, observer):
     with database.session() as s:
         sess = _session(s, observer)
-        first = repo.add_sightings(s, observer, sess, _items(5, "a"))
-        second = repo.add_sightings(s, observer, sess, _items(5, "a") + _items(5, "b"))
+        first = sightings.add_sightings(s, observer, sess, _items(5, "a"))
+        second = sightings.add_sightings(s, observer, sess, _items(5, "a") + _items(5, "b"))
         s.commit()
         assert [now for _, now in first] == [True] * 5
         assert [now for _, now in second] == [False] * 5 + [True] * 5
-        assert len(repo.list_sightings(s, sess.id)) == 10
+        assert len(sightings.list_sightings(s, sess.id)) == 10

@@ -1,6 +1,7 @@
 """Sightings: the ingest path (idempotent by ``client_id``), listing and exclusion flags.
 
-Conventions as in :mod:`starcal.db.repo`: functions take an open session and never commit.
+Conventions as in every ``starcal.db`` resource module (see :mod:`starcal.db.users`): functions take
+an open session and never commit.
 """
 
 from __future__ import annotations

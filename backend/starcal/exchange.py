@@ -12,7 +12,8 @@ import json
 import math
 import re
 from datetime import UTC, date, datetime
-from typing import Annotated, Any, Literal
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Annotated, Any, Final, Literal
 
 from pydantic import (
     AfterValidator,
@@ -39,9 +40,12 @@ from .ranges import (
     WAVELENGTH_UM_RANGE,
 )
 
-FORMAT = "starcal-observations/1"
-#: the registered reduction methods (:mod:`starcal.methods`)
-Method = Literal[methods.names()]
+FORMAT: Final = "starcal-observations/1"
+if TYPE_CHECKING:  # the value set is the registry's, known at run time only
+    Method = str
+else:
+    #: the registered reduction methods (:mod:`starcal.methods`)
+    Method = Literal[methods.names()]
 
 
 #: instants and dates outside these years are typing errors, not observations
@@ -235,9 +239,9 @@ TYPE_MESSAGES = {
 }
 
 
-def type_message(err: dict) -> str:
+def type_message(err: Mapping[str, object]) -> str:
     """A pydantic error's message in StarCal's words (types, value errors)."""
-    kind = err.get("type", "")
+    kind = str(err.get("type", ""))
     if kind in TYPE_MESSAGES:
         return TYPE_MESSAGES[kind]
     msg = str(err.get("msg", "invalid"))
@@ -271,7 +275,7 @@ def parse_document(data: Any, skip_bad: bool = False) -> Document:
         if k is None:
             raise InputError.collect(problems)
         bad.setdefault(k, []).append(p)
-    rows = data.get("sightings")
+    rows = data["sightings"]  # a list: every problem lies inside one of its sightings
     keep = [i for i in range(len(rows)) if i not in bad]
     if not keep:
         raise InputError.collect(problems)

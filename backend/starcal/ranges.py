@@ -4,9 +4,17 @@ database: each declared once, units in the name (``*_DEG``, ``*_M``, ``*_ARCSEC`
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import TypedDict
 
 #: database ids (32-bit on every engine)
 MAX_ID = 2_147_483_647
+
+
+class Bounds(TypedDict):
+    """The keyword arguments ``ge=…, le=…`` of a pydantic ``Field`` or a FastAPI ``Query``."""
+
+    ge: float
+    le: float
 
 
 @dataclass(frozen=True)
@@ -17,7 +25,7 @@ class Range:
     max: float
 
     @property
-    def bounds(self) -> dict[str, float]:
+    def bounds(self) -> Bounds:
         """``ge``/``le`` keyword arguments of a pydantic ``Field`` or a FastAPI ``Query``."""
         return {"ge": self.min, "le": self.max}
 

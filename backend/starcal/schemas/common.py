@@ -5,7 +5,7 @@ from __future__ import annotations
 
 import math
 from datetime import datetime
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 from pydantic_core import PydanticCustomError
@@ -13,7 +13,10 @@ from pydantic_core import PydanticCustomError
 from .. import methods
 
 Role = Literal["observer", "supervisor", "admin"]
-Method = Literal[methods.names()]  # the registry's (:mod:`starcal.methods`)
+if TYPE_CHECKING:  # the value set is the registry's, known at run time only
+    Method = str
+else:
+    Method = Literal[methods.names()]  # the registry's (:mod:`starcal.methods`)
 Status = Literal["draft", "submitted", "approved", "returned"]
 InstrumentKind = Literal["phototheodolite", "total_station", "theodolite", "telescope", "other"]
 

@@ -110,25 +110,25 @@ def _plan(body: PlanIn, eop_dir=None) -> dict:
     start = (body.start_utc or datetime.now(UTC)).astimezone(UTC).replace(tzinfo=None)
     t0 = Time(start, scale="utc")
     if body.method == "arc_length":
-        opts = ArcPlanOptions(
+        arc_opts = ArcPlanOptions(
             min_elevation_deg=body.min_elevation_deg, max_elevation_deg=body.max_elevation_deg,
             n_stars=body.n_stars or 12, max_mag=4.0 if body.max_mag is None else body.max_mag,
             window_s=body.window_s, far_from_polaris=body.far_from_polaris,
             long_tolerance_s=body.long_tolerance_s,
         )
-        return plan_arc_length(site, t0, opts, eop_dir=eop_dir)
+        return plan_arc_length(site, t0, arc_opts, eop_dir=eop_dir)
     p_std, t_std = standard_atmosphere(body.height_m)
     meteo = Meteo(
         float(p_std) if body.pressure_hpa is None else body.pressure_hpa,
         float(t_std) if body.temperature_c is None else body.temperature_c,
         0.5 if body.relative_humidity is None else body.relative_humidity,
     )
-    opts = EqualAltitudePlanOptions(
+    ea_opts = EqualAltitudePlanOptions(
         altitude_deg=body.altitude_deg, n_stars=body.n_stars or 14,
         max_mag=5.0 if body.max_mag is None else body.max_mag, window_s=body.window_s,
         min_gap_s=body.min_gap_s,
     )
-    plan = plan_equal_altitude(site, t0, opts, meteo=meteo, eop_dir=eop_dir)
+    plan = plan_equal_altitude(site, t0, ea_opts, meteo=meteo, eop_dir=eop_dir)
     rules = load_rule_set(body.rule_set or DEFAULT_RULE_SET, body.grade, field="rule_set")
     plan["rule_set"] = rules.describe()
     plan["rules"] = {

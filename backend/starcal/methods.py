@@ -18,11 +18,16 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import TYPE_CHECKING, Any, Literal
 
-from pydantic import BaseModel
+from .reports import ArcLengthReport, EqualAltitudeReport, ReportBase, TimeAngleReport
 
-from .reports import ArcLengthReport, EqualAltitudeReport, TimeAngleReport
+if TYPE_CHECKING:
+    from .exchange import Document
+    from .reductions.common import ReductionContext
+
+#: a reducer of the core: ``(document, context) → report`` (a JSON-ready dict)
+Reducer = Callable[["Document", "ReductionContext"], dict[str, Any]]
 
 
 @dataclass(frozen=True)
@@ -43,8 +48,8 @@ class PointingSeries:
 class MethodSpec:
     name: str
     #: ``"module:function"`` (imported on first use) or the callable ``(document, context) → dict``
-    reducer: str | Callable[..., dict]
-    report_model: type[BaseModel]
+    reducer: str | Reducer
+    report_model: type[ReportBase]
     #: "pointing": judged per :attr:`series`; "personal_equation": the personal-equation series
     kind: Literal["pointing", "personal_equation"]
     #: report numbers the history reads (top-level keys of the report, each a field of the model)
@@ -57,7 +62,8 @@ class MethodSpec:
     label: str = ""
     extra: dict[str, Any] = field(default_factory=dict)
 
-    def reduce(self, doc: Any, ctx: Any) -> dict:
+    def reduce(self, doc: Document, ctx: ReductionContext) -> dict[str, Any]:
+        """The method's report of ``doc`` (its reducer imported on first use)."""
         fn = self.reducer
         if isinstance(fn, str):
             module, _, name = fn.partition(":")

@@ -71,7 +71,7 @@ class Validity:
         return d
 
 
-def validity(calibrated_at: datetime, now: datetime, validity_months: float,
+def validity(calibrated_at: datetime, now: datetime, validity_months: int,
              warn_days: int = DEFAULT_WARN_DAYS) -> Validity:
     """A calibration lapses ``validity_months`` after it was made; warn ``warn_days`` before."""
     expires = add_months(calibrated_at, validity_months)

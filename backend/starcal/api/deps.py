@@ -119,7 +119,7 @@ def current_principal(
     if token:
         claims = read_token(request.app.state.secret_key, token)
         user = db.get(m.User, claims[0]) if claims is not None else None
-        if user is None or not user.active or user.token_generation != claims[1]:
+        if claims is None or user is None or not user.active or user.token_generation != claims[1]:
             raise unauthorized("token invalid, expired or signed out: sign in again")
         who = Principal(user.id, user.username, user.role)
         _end_lookup(db)

@@ -108,7 +108,7 @@ class SignIn:
         else:
             self.throttle.failed(attempt.keys())
         await run_in_threadpool(_audit, db, user, attempt, ok)
-        if not ok:
+        if not ok or user is None:  # a password checks only against an account
             raise ApiError(401, "wrong username or password", "password",
                            headers={"WWW-Authenticate": "Bearer"})
         return user

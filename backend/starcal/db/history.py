@@ -59,8 +59,8 @@ class Filters:
     observer_id: list[int] | None = None
     site_id: list[int] | None = None
     grade: int | None = None
-    method: list[str] | None = None
-    status: list[str] | None = None
+    method: Sequence[str] | None = None
+    status: Sequence[str] | None = None
     min_reference: int = robust.DEFAULT_MIN_REFERENCE
 
     def reference(self) -> Filters:

@@ -39,7 +39,7 @@ class _QueuedConnection(sqlite3.Connection):
     holds_lock = False
 
     def _release(self) -> None:
-        if self.holds_lock:
+        if self.holds_lock and self.write_lock is not None:
             self.holds_lock = False
             self.write_lock.release()
 

@@ -120,14 +120,14 @@ def session_document(db: Session, session: m.ObservationSession,
             doc["eop"] = dict(frozen["eop"])
         doc["options"] = {**(frozen.get("options") or {}), **(options or {})}
     elif session.site_id is not None:
-        site = db.get(m.Site, session.site_id)
-        doc["site"] = {"latitude_deg": site.latitude_deg, "longitude_deg": site.longitude_deg,
-                       "height_m": site.height_m, "approximate": site.approximate}
+        site_row = db.get_one(m.Site, session.site_id)  # a foreign key: the site exists
+        doc["site"] = {"latitude_deg": site_row.latitude_deg, "longitude_deg": site_row.longitude_deg,
+                       "height_m": site_row.height_m, "approximate": site_row.approximate}
     elif session.site:
         doc["site"] = dict(session.site)
     if not frozen:
         if session.base_point_id is not None:
-            bp = db.get(m.BasePoint, session.base_point_id)
+            bp = db.get_one(m.BasePoint, session.base_point_id)  # a foreign key: it exists
             _known_from_base_point(doc, {k: getattr(bp, k) for k in (
                 "latitude_deg", "longitude_deg", "deflection_xi_arcsec", "deflection_eta_arcsec")})
         if session.eop:

@@ -25,6 +25,11 @@ def get_user(db: Session, user_id: int) -> m.User | None:
     return db.get(m.User, user_id)
 
 
+def account_of(db: Session, user_id: int) -> m.User:
+    """The account of an authenticated caller (it exists: the request was signed in with it)."""
+    return db.get_one(m.User, user_id)
+
+
 def list_users(db: Session) -> Sequence[m.User]:
     return db.scalars(select(m.User).order_by(m.User.id)).all()
 

@@ -15,14 +15,14 @@ from .errors import ApiError, conflict, forbidden, not_found
 
 
 def me(db: Session, who: Any) -> m.User:
-    return users.get_user(db, who.user_id)
+    return users.account_of(db, who.user_id)
 
 
 def sign_out(db: Session, who: Any) -> None:
     """End every bearer token of the caller's account (on every device)."""
     if who.via_key:
         raise forbidden("a station key does not sign out: a supervisor revokes it")
-    accounts.sign_out(db, who, users.get_user(db, who.user_id))
+    accounts.sign_out(db, who, users.account_of(db, who.user_id))
     commit(db)
 
 
@@ -30,7 +30,7 @@ def change_password(db: Session, who: Any, current: str, new: str) -> None:
     """Change the caller's own password (the current one is required); every earlier token ends."""
     if who.via_key:
         raise forbidden("station keys cannot change passwords")
-    user = users.get_user(db, who.user_id)
+    user = users.account_of(db, who.user_id)
     if not verify_password(user.password_hash, current):
         raise ApiError(422, "the current password is wrong", "current_password")
     if new == current:

@@ -68,7 +68,7 @@ def to_csv(columns: list[str] | tuple[str, ...], rows: list[dict] | list[tuple])
 def result_rows(report: dict) -> tuple[str, list[dict]]:
     """The report's per-item list: its method's (the registry's ``result_list``, read from the
     typed report), else the first of RESULT_LISTS present."""
-    spec = methods.get(report.get("method"))
+    spec = _spec_of(report)
     if spec is not None and spec.result_list:
         items = getattr(reports.parse(report), spec.result_list)
         if items:
@@ -78,6 +78,12 @@ def result_rows(report: dict) -> tuple[str, list[dict]]:
         if isinstance(items, list) and items and all(isinstance(i, dict) for i in items):
             return key, items
     return "", []
+
+
+def _spec_of(report: dict) -> methods.MethodSpec | None:
+    """The registry's entry for the report's method (None: not a registered method's report)."""
+    method = report.get("method")
+    return methods.get(method) if isinstance(method, str) else None
 
 
 def columns_of(items: list[dict]) -> list[str]:
@@ -113,7 +119,7 @@ def session_csv(db: Session, who: Any, session_id: int, part: str) -> str:
 
 def _checks(report: dict) -> list[dict]:
     """The rule checks of a report (typed when its method is registered), as JSON dicts."""
-    if methods.get(report.get("method")) is None:
+    if _spec_of(report) is None:
         return report.get("checks") or []
     typed = reports.parse(report).checks or []
     return [c.model_dump(mode="json", exclude_unset=True) for c in typed]

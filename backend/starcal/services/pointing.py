@@ -54,8 +54,10 @@ def fit(state: Any, db: Session, body: Any) -> dict:
     if body.tpoint is not None:
         report = ps.fit_tpoint_text(body.tpoint, body.terms, excluded=body.excluded or (),
                                     azimuth_convention=body.azimuth_convention, **common)
-    else:
+    elif doc is not None:
         report = ps.fit_document(doc, ctx, body.terms, excluded=body.excluded, **common)
+    else:  # the body names exactly one source (PointingFitIn)
+        raise ApiError(422, "give exactly one of tpoint, document or session_id", "document")
     if body.session_id is not None:  # so a model stored from this report can say where it came from
         report["source"]["session_id"] = body.session_id
     return jsonable(report)
@@ -99,7 +101,8 @@ def _from_fit(fit_report: dict[str, Any]) -> dict[str, Any]:
     n = fit_report.get("n")
     if n is not None and (isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_ID):
         raise InputError("must be the number of points fitted (a positive integer)", "fit.n")
-    src = fit_report.get("source") if isinstance(fit_report.get("source"), dict) else {}
+    given = fit_report.get("source")
+    src: dict[str, Any] = given if isinstance(given, dict) else {}
     if src.get("kind") == "tpoint":
         caption = str(src.get("caption") or "").strip()
         source = f"tpoint file: {caption}" if caption else "tpoint file"

@@ -27,7 +27,7 @@ _ONE_COMPONENT = ("give both components of the deflection of the vertical (defle
                   "deflection_eta_arcsec) for geodetic coordinates, or neither for astronomical ones")
 
 
-def unique_name(db: Session, model: type, name: str | None, what: str,
+def unique_name(db: Session, model: registers.NamedTable, name: str | None, what: str,
                 own_id: int | None = None) -> str | None:
     """The name as stored (:func:`registry_name`); 409 when another row has the same one."""
     if name is None:

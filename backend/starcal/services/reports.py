@@ -5,12 +5,15 @@
 from __future__ import annotations
 
 from functools import lru_cache
-from typing import Annotated, Any, Union
+from typing import TYPE_CHECKING, Annotated, Any, Union, cast
 
-from pydantic import BaseModel, Field, TypeAdapter, ValidationError
+from pydantic import Field, TypeAdapter, ValidationError
 
 from .. import methods
-from ..reports import REPORT_FORMAT
+from ..reports import REPORT_FORMAT, ReportBase
+
+if TYPE_CHECKING:
+    from typing_extensions import TypeForm
 
 
 class ReportInvalid(RuntimeError):
@@ -18,18 +21,19 @@ class ReportInvalid(RuntimeError):
 
 
 @lru_cache(maxsize=1)
-def _adapter(key: tuple[str, ...]) -> TypeAdapter:
-    models = tuple(methods.get(name).report_model for name in key)
+def _adapter(key: tuple[str, ...]) -> TypeAdapter[ReportBase]:
+    models = tuple(spec.report_model for spec in methods.all_methods() if spec.name in key)
     union = models[0] if len(models) == 1 else Annotated[Union[models], Field(discriminator="method")]  # noqa: UP007
-    return TypeAdapter(union)
+    # a union built from the registry at run time: to the checker, some ReportBase
+    return TypeAdapter(cast("TypeForm[ReportBase]", union))
 
 
-def adapter() -> TypeAdapter:
+def adapter() -> TypeAdapter[ReportBase]:
     """The discriminated union (on ``method``) of every registered method's report model."""
     return _adapter(methods.names())
 
 
-def parse(report: dict[str, Any]) -> BaseModel:
+def parse(report: dict[str, Any]) -> ReportBase:
     """The report as its method's model (:class:`ReportInvalid` when it is not one)."""
     try:
         return adapter().validate_python(report)

@@ -17,7 +17,7 @@ from ..db import audit as audit_log
 from ..db import models as m
 from ..db import reductions, sightings
 from ..db.base import utcnow
-from ..db.registers import get_row
+from ..db.registers import existing_row, get_row
 from ..schemas import AuditOut, ReductionOut, SessionOut, SightingOut
 from . import pointing_models
 from . import sessions as session_service
@@ -31,11 +31,11 @@ def display_names(db: Session, s: m.ObservationSession) -> dict:
     if obs is not None:
         out["observer"] = obs.full_name or obs.username
     if s.instrument_id:
-        ins = get_row(db, m.Instrument, s.instrument_id)
+        ins = existing_row(db, m.Instrument, s.instrument_id)
         out["instrument"] = {"id": ins.id, "kind": ins.kind, "model": ins.model, "serial": ins.serial,
                              "owner": ins.owner}
     if s.site_id:
-        site = get_row(db, m.Site, s.site_id)
+        site = existing_row(db, m.Site, s.site_id)
         out["site"] = {"id": site.id, "name": site.name, "latitude_deg": site.latitude_deg,
                        "longitude_deg": site.longitude_deg, "height_m": site.height_m,
                        "approximate": site.approximate}
@@ -45,10 +45,10 @@ def display_names(db: Session, s: m.ObservationSession) -> dict:
         rev = get_row(db, m.User, s.reviewed_by_id)
         out["reviewer"] = rev.full_name or rev.username if rev else None
     if s.campaign_id:
-        c = get_row(db, m.Campaign, s.campaign_id)
+        c = existing_row(db, m.Campaign, s.campaign_id)
         out["campaign"] = {"id": c.id, "name": c.name, "phase": s.campaign_phase}
     if s.base_point_id:
-        bp = get_row(db, m.BasePoint, s.base_point_id)
+        bp = existing_row(db, m.BasePoint, s.base_point_id)
         out["base_point"] = {"id": bp.id, "name": bp.name, "latitude_deg": bp.latitude_deg,
                              "longitude_deg": bp.longitude_deg}
     return out
@@ -128,6 +128,7 @@ def change_exclusion(state: Any, db: Session, who: Any, session_id: int, sightin
     db.flush()
     audit_log.audit(db, who, "exclude" if excluded else "include", row, before,
                     after={**audit_log.snapshot(row), "reason": reason})
-    newest = (reductions.session_reductions(db, s.id) or [None])[-1]
+    versions = reductions.session_reductions(db, s.id)
+    newest = versions[-1] if versions else None
     reduction = session_service.reduce_session(state, db, who, session_id, _options_again(newest))
     return SightingOut.model_validate(row), reduction

@@ -9,9 +9,12 @@ from __future__ import annotations
 
 import calendar
 from datetime import date, datetime
+from typing import TypeVar
+
+_When = TypeVar("_When", date, datetime)
 
 
-def add_months(when: date | datetime, months: int) -> date | datetime:
+def add_months(when: _When, months: int) -> _When:
     """``when`` moved by whole calendar months (time of day kept; the day clamped to the month's end)."""
     y, m = divmod(when.month - 1 + int(months), 12)
     year, month = when.year + y, m + 1

@@ -12,7 +12,7 @@ inline or by a stored one's id.
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, cast
 
 from fastapi import APIRouter, Request
 from pydantic import BaseModel, Field, model_validator
@@ -27,6 +27,8 @@ from ..errors import ERROR_RESPONSES
 router = APIRouter(prefix="/api/v1/pointing", tags=["pointing"], responses=ERROR_RESPONSES)
 
 Term = Literal["IA", "IE", "CA", "NPAE", "AN", "AW", "TF", "TX", "HECE"]
+#: the basic six of the core (:data:`starcal.reductions.pointing_model.BASIC_TERMS`), as Terms
+BASIC_TERMS: tuple[Term, ...] = tuple(cast(Term, t) for t in pm.BASIC_TERMS)
 
 
 class PointingFitIn(Strict):
@@ -35,7 +37,7 @@ class PointingFitIn(Strict):
     document: dict[str, Any] | None = Field(default=None,
                                             description="Exchange document, method time_angle")
     session_id: int | None = Field(default=None, description="A stored time-angle session")
-    terms: list[Term] = Field(default_factory=lambda: list(pm.BASIC_TERMS), min_length=1)
+    terms: list[Term] = Field(default_factory=lambda: list(BASIC_TERMS), min_length=1)
     excluded: list[int] | None = Field(
         default=None, description="Point indices (as in the report) left out; for sessions the "
         "default leaves out face-right readings")
@@ -53,7 +55,7 @@ class PointingFitIn(Strict):
             raise ValueError("give exactly one of tpoint (file text), document (time-angle exchange "
                              f"document) or session_id; got {', '.join(given) or 'none'}")
         if "terms" not in self.model_fields_set:  # the basic six, less those held fixed
-            self.terms = [t for t in pm.BASIC_TERMS if t not in self.fixed]
+            self.terms = [t for t in BASIC_TERMS if t not in self.fixed]
         return self
 
 

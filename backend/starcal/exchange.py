@@ -11,8 +11,8 @@ from __future__ import annotations
 import json
 import math
 import re
-from datetime import UTC, date, datetime
 from collections.abc import Mapping
+from datetime import UTC, date, datetime
 from typing import TYPE_CHECKING, Annotated, Any, Final, Literal
 
 from pydantic import (

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import Any
+
 import orjson
 from fastapi.responses import JSONResponse, Response
 
@@ -18,8 +20,9 @@ class CSVResponse(Response):
 
 
 #: the OpenAPI description of a CSV answer
-CSV_DOC = {200: {"content": {"text/csv": {"schema": {"type": "string"}}},
-                 "description": "RFC 4180 CSV, UTF-8 with BOM"}}
+CSV_DOC: dict[int | str, dict[str, Any]] = {
+    200: {"content": {"text/csv": {"schema": {"type": "string"}}},
+          "description": "RFC 4180 CSV, UTF-8 with BOM"}}
 
 
 def csv_response(text: str, filename: str) -> Response:

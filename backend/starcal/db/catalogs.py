@@ -6,7 +6,7 @@ from __future__ import annotations
 import contextlib
 import math
 from collections.abc import Sequence
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from sqlalchemy import func, or_, select
@@ -14,7 +14,10 @@ from sqlalchemy.orm import Session
 
 from . import models as m
 from .audit import audit
-from .base import utcnow
+from .base import table_of, utcnow
+
+if TYPE_CHECKING:
+    from ..astro.catalog import Catalog
 
 DEFAULT_CATALOG_NAME = "hipparcos2"
 
@@ -23,7 +26,7 @@ def default_catalog_row(db: Session) -> m.StarCatalog | None:
     return db.scalar(select(m.StarCatalog).where(m.StarCatalog.is_default.is_(True)))
 
 
-def store_catalog(db: Session, actor: Any, cat: Any, name: str, source_format: str,
+def store_catalog(db: Session, actor: Any, cat: Catalog, name: str, source_format: str,
                   is_default: bool = False, description: str | None = None) -> m.StarCatalog:
     """Insert a :class:`starcal.astro.catalog.Catalog` and its stars (one bulk insert)."""
     row = m.StarCatalog(name=name, description=description or cat.description,
@@ -47,7 +50,7 @@ def store_catalog(db: Session, actor: Any, cat: Any, name: str, source_format: s
         for i in range(len(cat))
     ]
     for start in range(0, len(stars), 5000):
-        db.execute(m.Star.__table__.insert(), stars[start:start + 5000])
+        db.execute(table_of(m.Star).insert(), stars[start:start + 5000])
     audit(db, actor, "create", row)
     return row
 
@@ -63,11 +66,12 @@ def ensure_default_catalog(db: Session, max_mag: float) -> m.StarCatalog:
                          is_default=True)
 
 
-def catalog_from_db(db: Session, catalog_id: int) -> Any:
-    """The stored catalog as a :class:`starcal.astro.catalog.Catalog` (for reductions)."""
+def catalog_from_db(db: Session, catalog_id: int) -> Catalog:
+    """The stored catalog (id of a stored one) as a :class:`starcal.astro.catalog.Catalog`
+    (for reductions)."""
     from ..astro.catalog import Catalog
 
-    cat = db.get(m.StarCatalog, catalog_id)
+    cat = db.get_one(m.StarCatalog, catalog_id)
     rows = db.execute(select(
         m.Star.hip, m.Star.ra_deg, m.Star.dec_deg, m.Star.pmra_cosdec_masyr, m.Star.pmdec_masyr,
         m.Star.parallax_mas, m.Star.rv_kms, m.Star.mag, m.Star.epoch_jd_tt, m.Star.name,

@@ -19,8 +19,10 @@ from collections import OrderedDict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from datetime import UTC, date, datetime, time
+from typing import Any
 
 from sqlalchemy import Float, String, cast, exists, func, select, type_coerce
+from sqlalchemy import Row as SqlRow
 from sqlalchemy.dialects.postgresql import JSONB
 from sqlalchemy.orm import Session, aliased
 
@@ -160,7 +162,7 @@ class _SummaryCache:
 CACHE = _SummaryCache()
 
 
-def _extract(db: Session, ids: list[int]) -> list:
+def _extract(db: Session, ids: list[int]) -> Sequence[SqlRow[*tuple[Any, ...]]]:
     """(reduction id, report scalars…, grades…) for ``ids``, read in SQL from the JSON report.
 
     PostgreSQL stores ``json`` as text and would reparse it for every ``->>``: the report is
@@ -177,12 +179,12 @@ def _extract(db: Session, ids: list[int]) -> list:
         def at(col, path):
             return col[path[0]] if len(path) == 1 else col[path]
 
-        cols = [docs.c.id]
-        cols += [at(doc, p).astext.cast(Float).label(n) for n, p in REPORT_NUMBERS.items()]
-        cols += [at(doc, p).astext.label(n) for n, p in REPORT_STRINGS.items()]
-        cols += [opt["grade"].astext.label("option_grade"),
-                 S.options["grade"].as_string().label("session_grade")]
-        return db.execute(select(*cols).join(S, S.id == docs.c.session_id)).all()
+        pg_cols = [docs.c.id]
+        pg_cols += [at(doc, p).astext.cast(Float).label(n) for n, p in REPORT_NUMBERS.items()]
+        pg_cols += [at(doc, p).astext.label(n) for n, p in REPORT_STRINGS.items()]
+        pg_cols += [opt["grade"].astext.label("option_grade"),
+                    S.options["grade"].as_string().label("session_grade")]
+        return db.execute(select(*pg_cols).join(S, S.id == docs.c.session_id)).all()
 
     def at_r(path):
         return R.report[path[0]] if len(path) == 1 else R.report[path]
@@ -268,12 +270,13 @@ def instrument_limits(db: Session, ids: Iterable[int | None]) -> dict[int, dict]
             for r in db.execute(select(Instrument.id, *cols).where(Instrument.id.in_(ids)))}
 
 
-def names(db: Session, rows: Sequence[Row]) -> dict:
-    """Display names of the instruments, observers and sites the rows mention."""
+def names(db: Session, rows: Sequence[Row]) -> dict[str, dict[str, str]]:
+    """Display names of the instruments, observers and sites the rows mention: ``{"instruments":
+    {id: name}, "observers": …, "sites": …}`` keyed by the id as text (JSON object keys)."""
     ins = {r.instrument_id for r in rows if r.instrument_id}
     obs = {r.observer_id for r in rows}
     sit = {r.site_id for r in rows if r.site_id}
-    out = {"instruments": {}, "observers": {}, "sites": {}}
+    out: dict[str, dict[str, str]] = {"instruments": {}, "observers": {}, "sites": {}}
     if ins:
         for i, kind, model, serial in db.execute(select(Instrument.id, Instrument.kind, Instrument.model,
                                                         Instrument.serial).where(Instrument.id.in_(ins))):
@@ -298,5 +301,5 @@ def campaign_titles(db: Session, ids: Iterable[int]) -> dict[int, str]:
 def facet_counts(db: Session) -> list[tuple[int | None, int, int | None, int]]:
     """``(instrument_id, observer_id, site_id, n sessions)`` of every combination that has sessions."""
     S = ObservationSession
-    return [tuple(r) for r in db.execute(select(S.instrument_id, S.observer_id, S.site_id, func.count())
-                                         .group_by(S.instrument_id, S.observer_id, S.site_id))]
+    return list(db.execute(select(S.instrument_id, S.observer_id, S.site_id, func.count())
+                           .group_by(S.instrument_id, S.observer_id, S.site_id)).tuples())

@@ -19,7 +19,7 @@ from sqlalchemy.orm import Session
 
 from . import models as m
 from .audit import update
-from .base import UTCDateTime, utcnow
+from .base import UTCDateTime, table_of, utcnow
 
 SIGHTING_COLUMNS = (
     "target", "utc", "azimuth_deg", "elevation_deg", "temperature_c", "pressure_hpa",
@@ -99,8 +99,7 @@ def add_sightings(db: Session, actor: Any, session: m.ObservationSession,
                  "api_key_id": getattr(actor, "api_key_id", None), "action": "create",
                  "entity": "sightings", "entity_id": new_ids[0], "before": None,
                  "after": {"session_id": session.id, "count": len(new_ids), "ids": new_ids}}
-        audit_table: Any = m.AuditEntry.__table__
-        conn.execute(insert(audit_table), [entry])
+        conn.execute(insert(table_of(m.AuditEntry)), [entry])
     out: list[tuple[Any, bool]] = []
     for i, is_first in slots:
         row = rows[i]

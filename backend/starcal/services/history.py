@@ -23,6 +23,7 @@ from collections import defaultdict
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from datetime import UTC, datetime
+from typing import Any
 
 from sqlalchemy.orm import Session
 
@@ -341,11 +342,11 @@ def campaign_pairs(db: Session, rows: Sequence[Row], grade: int | None) -> list[
     for cid, phases in sorted(by_campaign.items(), key=lambda kv: min(r.at for r in kv[1].values())):
         pre, post = phases.get("pre"), phases.get("post")
         entry = {"campaign_id": cid, "name": titles.get(cid, ""), "pre": None, "post": None, "change": None}
-        for key, r in (("pre", pre), ("post", post)):
-            if r:
-                entry[key] = {**r.base(), "personal_equation_s": r.values["personal_equation_s"],
-                              "sigma_s": r.values.get("sigma_personal_equation_s")}
-        any_row = pre or post
+        for key, row in (("pre", pre), ("post", post)):
+            if row:
+                entry[key] = {**row.base(), "personal_equation_s": row.values["personal_equation_s"],
+                              "sigma_s": row.values.get("sigma_personal_equation_s")}
+        any_row = pre or phases["post"]  # a campaign is listed once it has a pre or a post
         entry["observer_id"], entry["instrument_id"] = any_row.observer_id, any_row.instrument_id
         if pre and post:
             rules = pe_rules(grade or post.grade or pre.grade)
@@ -506,15 +507,17 @@ def session_verdicts(db: Session, session_id: int, now: datetime | None, min_ref
     ref = [r for r in same if r.status == "approved"]
     mine = [r for r in same if r.session_id == s.id]
     limits = instrument_limits(db, [s.instrument_id])
-    out = {"session_id": s.id, "method": s.method, "status": s.status, "instrument_id": s.instrument_id,
-           "observer_id": s.observer_id, "min_reference": min_reference, "reduction_version": None,
-           "pointing": [], "personal_equation": None}
+    pointing: list[dict[str, Any]] = []
+    out: dict[str, Any] = {"session_id": s.id, "method": s.method, "status": s.status,
+                           "instrument_id": s.instrument_id, "observer_id": s.observer_id,
+                           "min_reference": min_reference, "reduction_version": None,
+                           "pointing": pointing, "personal_equation": None}
     if mine:
         out["reduction_version"] = mine[0].version
     if mine and s.method in POINTING_METHODS:
         for x in pointing_series(mine, False, ref, limits, min_reference):
             vkey = _POINTING_QUANTITIES[x["quantity"]][1]
-            out["pointing"].append({"quantity": x["quantity"], "spec_limits": x["spec_limits"],
+            pointing.append({"quantity": x["quantity"], "spec_limits": x["spec_limits"],
                                     "control_limits": _limits_without(vkey, ref, s.id, min_reference),
                                     **x["latest"]})
     elif mine:  # the calibrations of this observer with this instrument up to this one

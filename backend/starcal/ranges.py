@@ -32,6 +32,10 @@ class Range:
     def __contains__(self, value: float) -> bool:
         return self.min <= value <= self.max
 
+    def __str__(self) -> str:
+        """``-500..9000``, as messages write the range."""
+        return f"{self.min:g}..{self.max:g}"
+
 
 #: a site's or base point's latitude, north + (astronomical, or geodetic with ξ, η)
 LATITUDE_DEG_RANGE = Range(-90, 90)

@@ -6,7 +6,22 @@ import argparse
 
 import numpy as np
 
+from ..ranges import (
+    HEIGHT_M_RANGE,
+    LATITUDE_DEG_RANGE,
+    LONGITUDE_DEG_RANGE,
+    PRESSURE_HPA_RANGE,
+    RELATIVE_HUMIDITY_RANGE,
+    TEMPERATURE_C_RANGE,
+    WAVELENGTH_UM_RANGE,
+    Range,
+)
 from ._args import number, utc_instant
+
+
+def _in(accepted: Range, unit: str = ""):
+    """An argparse type: a finite number within ``accepted`` (:mod:`starcal.ranges`)."""
+    return number(accepted.min, accepted.max, unit)
 
 
 def register(sub) -> None:
@@ -17,13 +32,15 @@ def register(sub) -> None:
     )
     p.add_argument("--target", required=True, help="HIP number or name: 'HIP 11767', 'Polaris', 'α UMi'")
     p.add_argument("--utc", required=True, type=utc_instant, help="instant, ISO 8601 UTC")
-    p.add_argument("--lat", required=True, type=number(-90, 90, "°"), help="latitude, degrees")
-    p.add_argument("--lon", required=True, type=number(-180, 360, "°"), help="longitude east, degrees")
-    p.add_argument("--height", type=number(-500, 9000, " m"), default=0.0, help="height, m")
-    p.add_argument("--pressure", type=number(0, 1200, " hPa"), help="pressure, hPa (0 = no refraction)")
-    p.add_argument("--temperature", type=number(-80, 60, " °C"), default=10.0, help="°C")
-    p.add_argument("--humidity", type=number(0, 1), default=0.5, help="relative humidity 0..1")
-    p.add_argument("--wavelength", type=number(0.3, 30, " µm"), default=0.55, help="µm")
+    p.add_argument("--lat", required=True, type=_in(LATITUDE_DEG_RANGE, "°"), help="latitude, degrees")
+    p.add_argument("--lon", required=True, type=_in(LONGITUDE_DEG_RANGE, "°"), help="longitude east, degrees")
+    p.add_argument("--height", type=_in(HEIGHT_M_RANGE, " m"), default=0.0, help="height, m")
+    p.add_argument("--pressure", type=_in(PRESSURE_HPA_RANGE, " hPa"),
+                   help="pressure, hPa (0 = no refraction)")
+    p.add_argument("--temperature", type=_in(TEMPERATURE_C_RANGE, " °C"), default=10.0, help="°C")
+    p.add_argument("--humidity", type=_in(RELATIVE_HUMIDITY_RANGE), default=0.5,
+                   help="relative humidity 0..1")
+    p.add_argument("--wavelength", type=_in(WAVELENGTH_UM_RANGE, " µm"), default=0.55, help="µm")
     p.add_argument("--dut1", type=number(-1, 1, " s"), help="override UT1-UTC, s")
     p.add_argument("--xp", type=number(-2, 2, '"'), help="override polar motion x, arcsec")
     p.add_argument("--yp", type=number(-2, 2, '"'), help="override polar motion y, arcsec")

@@ -13,6 +13,7 @@ from ..astro.eop import EarthOrientation
 from ..astro.names import names_table
 from ..astro.places import Site, observed_places
 from ..errors import Problem
+from ..ranges import HEIGHT_M_RANGE, LATITUDE_DEG_RANGE, LONGITUDE_DEG_RANGE, Range
 
 POLARIS_HIP = 11767
 
@@ -21,12 +22,22 @@ _UNIX_EPOCH = datetime(1970, 1, 1)
 
 def check_site(site: Site, problems: list[Problem]) -> None:
     """Append a :class:`Problem` per site coordinate out of its range."""
-    if not (-90.0 <= site.latitude_deg <= 90.0) or not np.isfinite(site.latitude_deg):
-        problems.append(Problem("site.latitude_deg", "must be a number within [-90, 90] degrees"))
-    if not (-180.0 <= site.longitude_deg <= 360.0) or not np.isfinite(site.longitude_deg):
-        problems.append(Problem("site.longitude_deg", "must be a number within [-180, 360] degrees"))
-    if not (-500.0 <= site.height_m <= 9000.0) or not np.isfinite(site.height_m):
-        problems.append(Problem("site.height_m", "must be within [-500, 9000] m"))
+    if not _within(site.latitude_deg, LATITUDE_DEG_RANGE):
+        problems.append(Problem("site.latitude_deg",
+                                f"must be a number within {_span(LATITUDE_DEG_RANGE)} degrees"))
+    if not _within(site.longitude_deg, LONGITUDE_DEG_RANGE):
+        problems.append(Problem("site.longitude_deg",
+                                f"must be a number within {_span(LONGITUDE_DEG_RANGE)} degrees"))
+    if not _within(site.height_m, HEIGHT_M_RANGE):
+        problems.append(Problem("site.height_m", f"must be within {_span(HEIGHT_M_RANGE)} m"))
+
+
+def _within(value: float, accepted: Range) -> bool:
+    return bool(np.isfinite(value)) and value in accepted
+
+
+def _span(accepted: Range) -> str:
+    return f"[{accepted.min:g}, {accepted.max:g}]"
 
 
 def site_dict(site: Site) -> dict:

@@ -6,34 +6,24 @@
 
 from __future__ import annotations
 
-from collections.abc import Callable
 from typing import Any
 
+from .. import methods
 from ..errors import InputError
 from ..exchange import Document, parse_document, wants_skip_bad
 from .common import ReductionContext
 
-Reducer = Callable[[Document, ReductionContext], dict[str, Any]]
 
-
-def _reducers() -> dict[str, Reducer]:
-    from . import arc_length, equal_altitude, time_angle
-
-    return {
-        "arc_length": arc_length.reduce,
-        "time_angle": time_angle.reduce,
-        "equal_altitude": equal_altitude.reduce,
-    }
-
-
-def reduce_document(doc: Document | dict, context: ReductionContext | None = None) -> dict:
-    """Reduce one exchange document; :class:`InputError` names what is wrong."""
+def reduce_document(doc: Document | dict[str, Any],
+                    context: ReductionContext | None = None) -> dict[str, Any]:
+    """Reduce one exchange document with its method's reducer (the registry,
+    :mod:`starcal.methods`, as the API does); :class:`InputError` names what is wrong."""
     if not isinstance(doc, Document):
         doc = parse_document(doc, skip_bad=wants_skip_bad(doc))
-    reducer = _reducers().get(doc.method)
-    if reducer is None:
+    spec = methods.get(doc.method)
+    if spec is None:
         raise InputError(f"unknown method {doc.method!r}", "method")
-    return reducer(doc, context or ReductionContext())
+    return spec.reduce(doc, context or ReductionContext())
 
 
 __all__ = ["ReductionContext", "reduce_document"]

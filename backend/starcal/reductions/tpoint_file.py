@@ -31,6 +31,7 @@ from datetime import date
 import numpy as np
 
 from ..errors import InputError, Problem
+from ..ranges import HEIGHT_M_RANGE, PRESSURE_HPA_RANGE, RELATIVE_HUMIDITY_RANGE, TEMPERATURE_C_RANGE
 
 #: azimuth conventions: name -> (description, function file_deg -> north-based deg)
 CONVENTIONS = {
@@ -177,14 +178,14 @@ def _run_parameters(lineno: int, text: str, problems: list[Problem]) -> dict | N
         bad.append(f"date {tokens[3]} {tokens[4]} {tokens[5]} is not a calendar date (year month day)")
     extra = vals[6:] + [None] * (6 - len(vals[6:]))
     t, p, h, rh, wl, _lapse = extra
-    if t is not None and not -80 <= t <= 60:
-        bad.append(f"temperature {t:g} °C is out of range (-80..60)")
-    if p is not None and not 0 <= p <= 1200:
-        bad.append(f"pressure {p:g} hPa is out of range (0..1200)")
-    if h is not None and not -500 <= h <= 9000:
-        bad.append(f"height {h:g} m is out of range (-500..9000)")
-    if rh is not None and not 0 <= rh <= 1:
-        bad.append(f"relative humidity {rh:g} must be a fraction 0..1")
+    if t is not None and t not in TEMPERATURE_C_RANGE:
+        bad.append(f"temperature {t:g} °C is out of range ({TEMPERATURE_C_RANGE})")
+    if p is not None and p not in PRESSURE_HPA_RANGE:
+        bad.append(f"pressure {p:g} hPa is out of range ({PRESSURE_HPA_RANGE})")
+    if h is not None and h not in HEIGHT_M_RANGE:
+        bad.append(f"height {h:g} m is out of range ({HEIGHT_M_RANGE})")
+    if rh is not None and rh not in RELATIVE_HUMIDITY_RANGE:
+        bad.append(f"relative humidity {rh:g} must be a fraction {RELATIVE_HUMIDITY_RANGE}")
     if wl is not None and not 0.3 <= wl <= 30000:
         bad.append(f"wavelength {wl:g} µm is out of range")
     if bad:

@@ -38,3 +38,27 @@ def test_an_unhandled_none_fails_the_check(tmp_path):
     proc = _mypy(str(bad), cache=tmp_path / "cache")
     assert proc.returncode == 1
     assert 'Value of type "dict[str, float] | None" is not indexable  [index]' in proc.stdout
+
+
+def test_no_module_of_the_package_is_exempt():
+    """The temporary `ignore_errors` override of the web layer is gone: every starcal module is
+    checked; overrides only declare third-party libraries without type information."""
+    for override in CONFIG.get("overrides", []):
+        assert "ignore_errors" not in override, override
+        modules = override["module"] if isinstance(override["module"], list) else [override["module"]]
+        assert not [m for m in modules if m.split(".")[0] == "starcal"], override
+
+
+
+def test_every_type_ignore_names_its_code_and_reason():
+    """A `# type: ignore` silences named error codes only, with the reason in a comment on the
+    line above (or after the ignore on the same line)."""
+    ignore = re.compile(r"# type: ignore\[[a-z-]+(, [a-z-]+)*\](?P<rest>.*)$")
+    for path in sorted((REPO / "backend" / "starcal").rglob("*.py")):
+        lines = path.read_text(encoding="utf-8").splitlines()
+        for i, line in enumerate(lines):
+            if "type: ignore" in line:
+                found = ignore.search(line)
+                assert found, f"{path}:{i + 1}: name the error code"
+                reason = found["rest"].strip().lstrip("#").strip() or lines[i - 1].strip().startswith("#")
+                assert reason, f"{path}:{i + 1}: say why in a comment"

@@ -32,3 +32,27 @@ def test_unknown_method_is_named():
         reduce_document({"format": "starcal-observations/1", "method": "sextant",
                          "sightings": [{"target": "Polaris", "azimuth_deg": 0, "elevation_deg": 40}]})
     assert info.value.problems[0].field == "method"
+
+
+def test_dispatch_goes_through_the_method_registry(night, monkeypatch):
+    """`reduce_document` (hence `starcal reduce`) calls the reducer the registry names for the
+    document's method, with the context it was given: the CLI and the API share one dispatch."""
+    import dataclasses
+
+    from starcal import methods
+    from starcal.exchange import Document
+    from starcal.reductions import ReductionContext
+
+    calls = []
+
+    def recorder(doc, ctx):
+        calls.append((doc, ctx))
+        return {"method": doc.method, "recorded": True}
+
+    spec = methods.get("arc_length")
+    assert spec is not None and spec.reducer == "starcal.reductions.arc_length:reduce"
+    monkeypatch.setitem(methods._REGISTRY, "arc_length", dataclasses.replace(spec, reducer=recorder))
+    ctx = ReductionContext()
+    assert reduce_document(copy.deepcopy(night.doc), ctx) == {"method": "arc_length", "recorded": True}
+    (doc, given), = calls
+    assert isinstance(doc, Document) and doc.method == "arc_length" and given is ctx

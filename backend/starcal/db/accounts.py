@@ -13,7 +13,7 @@ from sqlalchemy.orm import Session
 
 from ..errors import InputError
 from . import models as m
-from .audit import audit, snapshot
+from .audit import Actor, audit, snapshot
 from .base import utcnow
 from .security import MIN_PASSWORD_LENGTH, hash_password
 
@@ -47,7 +47,7 @@ def check_last_admin(db: Session, user: m.User, changes: dict[str, Any]) -> None
                              "first", field)
 
 
-def update_user(db: Session, actor: Any, user: m.User, changes: dict[str, Any]) -> m.User:
+def update_user(db: Session, actor: Actor | None, user: m.User, changes: dict[str, Any]) -> m.User:
     """Apply ``changes`` (``password`` is hashed); a password, role or activity change
     revokes the user's tokens; the last active admin stays an active admin."""
     changes = dict(changes)
@@ -66,7 +66,7 @@ def update_user(db: Session, actor: Any, user: m.User, changes: dict[str, Any]) 
     return user
 
 
-def sign_out(db: Session, actor: Any, user: m.User) -> None:
+def sign_out(db: Session, actor: Actor | None, user: m.User) -> None:
     before = snapshot(user)
     revoke_tokens(user)
     db.flush()

@@ -1,7 +1,7 @@
 """The audit trail: who wrote what, when, with before/after snapshots; generic audited writes.
 
-``actor`` is any object with ``user_id``, ``username`` and ``api_key_id`` attributes
-(``starcal.api.deps.Principal``) or None for the system itself. Functions never commit.
+``actor`` is any :class:`Actor` (``user_id``, ``username`` and ``api_key_id``, as
+``starcal.api.deps.Principal`` has) or None for the system itself. Functions never commit.
 """
 
 from __future__ import annotations
@@ -9,13 +9,26 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from datetime import date, datetime
-from typing import Any
+from typing import Any, Protocol
 
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from . import models as m
 from .base import utcnow
+
+
+class Actor(Protocol):
+    """Who writes: an account (None: a command line tool), possibly through a station key."""
+
+    @property
+    def user_id(self) -> int | None: ...
+
+    @property
+    def username(self) -> str: ...
+
+    @property
+    def api_key_id(self) -> int | None: ...
 
 
 def snapshot(obj: Any, exclude: Iterable[str] = ("password_hash", "key_hash", "content")) -> dict:
@@ -34,7 +47,7 @@ def snapshot(obj: Any, exclude: Iterable[str] = ("password_hash", "key_hash", "c
     return out
 
 
-def audit(db: Session, actor: Any, action: str, obj: Any, before: dict | None = None,
+def audit(db: Session, actor: Actor | None, action: str, obj: Any, before: dict | None = None,
           after: dict | None = None) -> m.AuditEntry:
     """Record one write: who (user, key), what (action, table, id), when, before/after."""
     db.flush()
@@ -66,13 +79,14 @@ def list_audit(db: Session, entity: str | None = None, entity_id: int | None = N
 # --- generic create / update with audit -------------------------------------------------
 
 
-def create(db: Session, actor: Any, obj: Any) -> Any:
+def create(db: Session, actor: Actor | None, obj: Any) -> Any:
     db.add(obj)
     audit(db, actor, "create", obj)
     return obj
 
 
-def update(db: Session, actor: Any, obj: Any, changes: dict[str, Any], action: str = "update") -> Any:
+def update(db: Session, actor: Actor | None, obj: Any, changes: dict[str, Any],
+           action: str = "update") -> Any:
     before = snapshot(obj)
     for key, value in changes.items():
         setattr(obj, key, value)

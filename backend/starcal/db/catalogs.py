@@ -6,14 +6,14 @@ from __future__ import annotations
 import contextlib
 import math
 from collections.abc import Sequence
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 import numpy as np
 from sqlalchemy import func, or_, select
 from sqlalchemy.orm import Session
 
 from . import models as m
-from .audit import audit
+from .audit import Actor, audit
 from .base import table_of, utcnow
 
 if TYPE_CHECKING:
@@ -26,7 +26,7 @@ def default_catalog_row(db: Session) -> m.StarCatalog | None:
     return db.scalar(select(m.StarCatalog).where(m.StarCatalog.is_default.is_(True)))
 
 
-def store_catalog(db: Session, actor: Any, cat: Catalog, name: str, source_format: str,
+def store_catalog(db: Session, actor: Actor | None, cat: Catalog, name: str, source_format: str,
                   is_default: bool = False, description: str | None = None) -> m.StarCatalog:
     """Insert a :class:`starcal.astro.catalog.Catalog` and its stars (one bulk insert)."""
     row = m.StarCatalog(name=name, description=description or cat.description,

@@ -16,7 +16,6 @@ import os
 import tempfile
 from collections.abc import Sequence
 from pathlib import Path
-from typing import Any
 
 from sqlalchemy import select
 from sqlalchemy.orm import Session, defer
@@ -24,6 +23,7 @@ from sqlalchemy.orm import Session, defer
 from ..astro.eop_checks import EopFileSummary, check_finals
 from ..errors import InputError
 from . import models as m
+from .audit import Actor
 from .base import utcnow
 
 
@@ -60,7 +60,8 @@ def checked(filename: str, content: str, field: str = "content") -> tuple[EopFil
     return summary, description
 
 
-def receive(db: Session, actor: Any, filename: str, content: str, field: str = "content") -> m.EopUpload:
+def receive(db: Session, actor: Actor | None, filename: str, content: str,
+            field: str = "content") -> m.EopUpload:
     """Check an IERS text (:func:`checked`) and store it as the upload in use."""
     summary, description = checked(filename, content, field)
     return store_upload(db, actor, filename, content, description, summary.mjd_first, summary.mjd_last)
@@ -73,7 +74,7 @@ def upload_ref(row: m.EopUpload | None) -> dict | None:
     return {"id": row.id, "filename": row.filename, "sha256": row.sha256}
 
 
-def store_upload(db: Session, actor: Any, filename: str, content: str, description: str,
+def store_upload(db: Session, actor: Actor | None, filename: str, content: str, description: str,
                  mjd_first: float, mjd_last: float) -> m.EopUpload:
     """Store a checked IERS text and make it the one in use (audited)."""
     now = utcnow()
@@ -89,7 +90,7 @@ def store_upload(db: Session, actor: Any, filename: str, content: str, descripti
     return row
 
 
-def activate(db: Session, actor: Any, row: m.EopUpload) -> m.EopUpload:
+def activate(db: Session, actor: Actor | None, row: m.EopUpload) -> m.EopUpload:
     """Put an earlier upload back in use (a rollback), audited with the one it replaces."""
     from .audit import audit, snapshot
 

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
 
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from . import models as m
-from .audit import audit, snapshot
+from .audit import Actor, audit, snapshot
 from .base import utcnow
 
 
@@ -17,7 +16,7 @@ def get_pointing_model(db: Session, model_id: int) -> m.PointingModel | None:
     return db.get(m.PointingModel, model_id)
 
 
-def create_pointing_model(db: Session, actor: Any, instrument: m.Instrument, *, name: str,
+def create_pointing_model(db: Session, actor: Actor | None, instrument: m.Instrument, *, name: str,
                           terms: dict, errors: dict | None = None, sky_rms_arcsec: float | None = None,
                           n_points: int | None = None, source: str = "manual",
                           fit_report: dict | None = None) -> m.PointingModel:

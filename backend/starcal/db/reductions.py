@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
 
 from sqlalchemy import and_, func, select
 from sqlalchemy.orm import Session
 
 from . import models as m
-from .audit import audit
+from .audit import Actor, audit
 from .base import utcnow
 from .sessions import HistoryFilter
 
@@ -32,7 +31,7 @@ def next_reduction_version(db: Session, session_id: int) -> int:
     return int(v or 0) + 1
 
 
-def store_reduction(db: Session, actor: Any, session: m.ObservationSession, options: dict,
+def store_reduction(db: Session, actor: Actor | None, session: m.ObservationSession, options: dict,
                     report: dict, sighting_ids: list[int]) -> m.Reduction:
     row = m.Reduction(
         session_id=session.id, version=next_reduction_version(db, session.id),

@@ -18,7 +18,7 @@ from sqlalchemy.exc import DBAPIError
 from sqlalchemy.orm import Session
 
 from . import models as m
-from .audit import update
+from .audit import Actor, update
 from .base import UTCDateTime, table_of, utcnow
 
 SIGHTING_COLUMNS = (
@@ -39,7 +39,7 @@ def list_sightings(db: Session, session_id: int) -> Sequence[m.Sighting]:
                       .order_by(m.Sighting.id)).all()
 
 
-def add_sightings(db: Session, actor: Any, session: m.ObservationSession,
+def add_sightings(db: Session, actor: Actor | None, session: m.ObservationSession,
                   items: Sequence[tuple[Any, dict]]) -> list[tuple[Any, bool]]:
     """Store validated sightings ``(SightingIn, raw dict)``; returns (row, stored_now) each.
 
@@ -264,7 +264,7 @@ def _serial_sequence(conn: Any, table: str) -> str:
     return cache[table]
 
 
-def set_exclusion(db: Session, actor: Any, row: m.Sighting, excluded: bool,
+def set_exclusion(db: Session, actor: Actor | None, row: m.Sighting, excluded: bool,
                   reason: str | None) -> m.Sighting:
     """Flag (or unflag) a sighting; the reading itself is never touched."""
     return update(db, actor, row, {

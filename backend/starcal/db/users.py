@@ -10,13 +10,12 @@ or None for the system itself.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import Any
 
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from . import models as m
-from .audit import audit, snapshot
+from .audit import Actor, audit, snapshot
 from .base import utcnow
 from .security import hash_password, new_api_key
 
@@ -38,7 +37,7 @@ def get_user_by_name(db: Session, username: str) -> m.User | None:
     return db.scalar(select(m.User).where(m.User.username == username))
 
 
-def create_user(db: Session, actor: Any, username: str, password: str, role: str,
+def create_user(db: Session, actor: Actor | None, username: str, password: str, role: str,
                 full_name: str = "") -> m.User:
     user = m.User(username=username, password_hash=hash_password(password), role=role,
                   full_name=full_name, active=True, created_at=utcnow())
@@ -47,7 +46,7 @@ def create_user(db: Session, actor: Any, username: str, password: str, role: str
     return user
 
 
-def create_api_key(db: Session, actor: Any, user: m.User, name: str,
+def create_api_key(db: Session, actor: Actor | None, user: m.User, name: str,
                    scope: str = "ingest") -> tuple[m.ApiKey, str]:
     """A new station key acting as ``user`` with ``scope``; returns (row, the key shown once)."""
     key, prefix, digest = new_api_key()
@@ -62,7 +61,7 @@ def api_key_by_prefix(db: Session, prefix: str) -> m.ApiKey | None:
     return db.scalar(select(m.ApiKey).where(m.ApiKey.prefix == prefix))
 
 
-def revoke_api_key(db: Session, actor: Any, row: m.ApiKey) -> m.ApiKey:
+def revoke_api_key(db: Session, actor: Actor | None, row: m.ApiKey) -> m.ApiKey:
     before = snapshot(row)
     if row.revoked_at is None:
         row.revoked_at = utcnow()

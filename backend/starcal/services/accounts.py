@@ -10,15 +10,15 @@ from sqlalchemy.orm import Session
 from ..db import accounts, users
 from ..db import models as m
 from ..db.security import verify_password
-from .common import commit
+from .common import Caller, commit
 from .errors import ApiError, conflict, forbidden, not_found
 
 
-def me(db: Session, who: Any) -> m.User:
+def me(db: Session, who: Caller) -> m.User:
     return users.account_of(db, who.user_id)
 
 
-def sign_out(db: Session, who: Any) -> None:
+def sign_out(db: Session, who: Caller) -> None:
     """End every bearer token of the caller's account (on every device)."""
     if who.via_key:
         raise forbidden("a station key does not sign out: a supervisor revokes it")
@@ -26,7 +26,7 @@ def sign_out(db: Session, who: Any) -> None:
     commit(db)
 
 
-def change_password(db: Session, who: Any, current: str, new: str) -> None:
+def change_password(db: Session, who: Caller, current: str, new: str) -> None:
     """Change the caller's own password (the current one is required); every earlier token ends."""
     if who.via_key:
         raise forbidden("station keys cannot change passwords")
@@ -43,7 +43,7 @@ def list_users(db: Session) -> Sequence[m.User]:
     return users.list_users(db)
 
 
-def create_user(db: Session, who: Any, username: str, password: str, role: str, full_name: str) -> m.User:
+def create_user(db: Session, who: Caller, username: str, password: str, role: str, full_name: str) -> m.User:
     if who.via_key:
         raise forbidden("station keys cannot manage accounts")
     if users.get_user_by_name(db, username) is not None:
@@ -53,7 +53,7 @@ def create_user(db: Session, who: Any, username: str, password: str, role: str, 
     return user
 
 
-def patch_user(db: Session, who: Any, user_id: int, changes: dict[str, Any]) -> m.User:
+def patch_user(db: Session, who: Caller, user_id: int, changes: dict[str, Any]) -> m.User:
     if who.via_key:
         raise forbidden("station keys cannot manage accounts")
     user = users.get_user(db, user_id)
@@ -67,12 +67,12 @@ def patch_user(db: Session, who: Any, user_id: int, changes: dict[str, Any]) -> 
     return user
 
 
-def list_keys(db: Session, who: Any) -> Sequence[m.ApiKey]:
+def list_keys(db: Session, who: Caller) -> Sequence[m.ApiKey]:
     """Every key for an admin; a supervisor's own keys."""
     return users.list_api_keys(db, None if who.at_least("admin") else who.user_id)
 
 
-def create_key(db: Session, who: Any, user_id: int | None, name: str, scope: str) -> tuple[m.ApiKey, str]:
+def create_key(db: Session, who: Caller, user_id: int | None, name: str, scope: str) -> tuple[m.ApiKey, str]:
     """A station key acting as ``user_id`` (default: the caller); (row, the key shown once)."""
     if who.via_key:
         raise forbidden("station keys cannot create keys")
@@ -87,7 +87,7 @@ def create_key(db: Session, who: Any, user_id: int | None, name: str, scope: str
     return row, key
 
 
-def revoke_key(db: Session, who: Any, key_id: int) -> m.ApiKey:
+def revoke_key(db: Session, who: Caller, key_id: int) -> m.ApiKey:
     """Revoke a station key (it stops working at once; the row stays for the audit trail)."""
     row = users.get_api_key(db, key_id)
     if row is None:

@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import math
-from typing import Any
+from typing import Any, Protocol, TypeVar
 
 import numpy as np
 from sqlalchemy.orm import Session
 
 from ..db import models as m
+from ..db.audit import Actor
 from ..db.registers import get_row
 from .errors import ApiError, not_found
 
@@ -23,12 +24,34 @@ REFERENCES = {
 }
 
 
+T = TypeVar("T")
+
+
+class Caller(Actor, Protocol):
+    """Who calls a service (``starcal.api.deps.Principal``; services never import the api): an
+    account, its role, and whether it comes through a station key (of the ``ingest`` scope)."""
+
+    @property
+    def user_id(self) -> int: ...
+
+    @property
+    def role(self) -> str: ...
+
+    @property
+    def via_key(self) -> bool: ...
+
+    @property
+    def own_work_only(self) -> bool: ...
+
+    def at_least(self, role: str) -> bool: ...
+
+
 def commit(db: Session) -> None:
     """Commit the request's one transaction (an IntegrityError answers 409 by the app's handler)."""
     db.commit()
 
 
-def get_or_404(db: Session, model: type, ident: int, what: str) -> Any:
+def get_or_404(db: Session, model: type[T], ident: int, what: str) -> T:
     row = get_row(db, model, ident)
     if row is None:
         raise not_found(what, ident)

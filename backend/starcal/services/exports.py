@@ -10,13 +10,13 @@ from __future__ import annotations
 import csv
 import io
 import json
-from typing import Any
 
 from sqlalchemy.orm import Session
 
 from .. import methods
 from ..db import history as q
 from . import reports
+from .common import Caller
 from .errors import ApiError
 from .review import session_bundle
 
@@ -95,14 +95,14 @@ def columns_of(items: list[dict]) -> list[str]:
     return cols
 
 
-def session_json(db: Session, who: Any, session_id: int) -> dict:
+def session_json(db: Session, who: Caller, session_id: int) -> dict:
     """Session, names, sightings, every reduction version in full, audit trail."""
     bundle = session_bundle(db, session_id, who, all_versions=True)
     bundle["format"] = "starcal-session-export/1"
     return bundle
 
 
-def session_csv(db: Session, who: Any, session_id: int, part: str) -> str:
+def session_csv(db: Session, who: Caller, session_id: int, part: str) -> str:
     """The sightings as entered, the newest reduction's per-item rows, or its rule checks."""
     bundle = session_bundle(db, session_id, who)
     if part == "sightings":

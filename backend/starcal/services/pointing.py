@@ -20,7 +20,7 @@ from ..reductions import pointing_model as pm
 from ..reductions import pointing_session as ps
 from . import pointing_models
 from . import sessions as session_service
-from .common import commit, get_or_404, jsonable
+from .common import Caller, commit, get_or_404, jsonable
 from .context import end_lookups, reduction_context
 from .errors import ApiError
 
@@ -115,7 +115,7 @@ def _from_fit(fit_report: dict[str, Any]) -> dict[str, Any]:
             "sky_rms_arcsec": None if rms is None else float(rms), "n_points": n, "source": source[:200]}
 
 
-def create_model(db: Session, who: Any, instrument_id: int, body: Any) -> m.PointingModel:
+def create_model(db: Session, who: Caller, instrument_id: int, body: Any) -> m.PointingModel:
     """Keep a model for the instrument: ``{name, terms, errors?}`` or ``{name, fit}``."""
     inst = get_or_404(db, m.Instrument, instrument_id, "instrument")
     if body.fit is not None:

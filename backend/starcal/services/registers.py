@@ -20,7 +20,7 @@ from ..db.base import utcnow
 from ..errors import InputError, Problem
 from ..registry_names import registry_name
 from ..schemas import INSTRUMENT_LIMIT_FIELDS, CampaignOut, both_or_neither_deflection, text_problem
-from .common import check_references, commit, get_or_404
+from .common import Caller, check_references, commit, get_or_404
 from .errors import ApiError, conflict
 
 _ONE_COMPONENT = ("give both components of the deflection of the vertical (deflection_xi_arcsec and "
@@ -42,13 +42,13 @@ def unique_name(db: Session, model: registers.NamedTable, name: str | None, what
     return name
 
 
-def create(db: Session, who: Any, row: Any) -> Any:
+def create(db: Session, who: Caller, row: Any) -> Any:
     audit_log.create(db, who, row)
     commit(db)
     return row
 
 
-def update(db: Session, who: Any, row: Any, values: dict[str, Any]) -> Any:
+def update(db: Session, who: Caller, row: Any, values: dict[str, Any]) -> Any:
     audit_log.update(db, who, row, values)
     commit(db)
     return row
@@ -56,12 +56,12 @@ def update(db: Session, who: Any, row: Any, values: dict[str, Any]) -> Any:
 
 # --- sites and base points ------------------------------------------------------------------
 
-def create_site(db: Session, who: Any, values: dict[str, Any]) -> m.Site:
+def create_site(db: Session, who: Caller, values: dict[str, Any]) -> m.Site:
     name = unique_name(db, m.Site, values.get("name"), "site")
     return create(db, who, m.Site(**{**values, "name": name}, created_at=utcnow()))
 
 
-def patch_site(db: Session, who: Any, site_id: int, values: dict[str, Any]) -> m.Site:
+def patch_site(db: Session, who: Caller, site_id: int, values: dict[str, Any]) -> m.Site:
     row = get_or_404(db, m.Site, site_id, "site")
     if "name" in values:
         values["name"] = unique_name(db, m.Site, values["name"], "site", row.id)
@@ -73,7 +73,7 @@ def _check_site(db: Session, site_id: int | None) -> None:
         raise ApiError(422, f"no site with id {site_id}", "site_id")
 
 
-def create_base_point(db: Session, who: Any, values: dict[str, Any]) -> m.BasePoint:
+def create_base_point(db: Session, who: Caller, values: dict[str, Any]) -> m.BasePoint:
     name = unique_name(db, m.BasePoint, values.get("name"), "base point")
     _check_site(db, values.get("site_id"))
     one = both_or_neither_deflection(values.get("deflection_xi_arcsec"), values.get("deflection_eta_arcsec"))
@@ -82,7 +82,7 @@ def create_base_point(db: Session, who: Any, values: dict[str, Any]) -> m.BasePo
     return create(db, who, m.BasePoint(**{**values, "name": name}, created_at=utcnow()))
 
 
-def patch_base_point(db: Session, who: Any, base_point_id: int, values: dict[str, Any]) -> m.BasePoint:
+def patch_base_point(db: Session, who: Caller, base_point_id: int, values: dict[str, Any]) -> m.BasePoint:
     """``values``: the fields sent (a null deflection component clears it: astronomical again)."""
     row = get_or_404(db, m.BasePoint, base_point_id, "base point")
     if "name" in values:
@@ -97,13 +97,13 @@ def patch_base_point(db: Session, who: Any, base_point_id: int, values: dict[str
 
 # --- instruments ----------------------------------------------------------------------------
 
-def create_instrument(db: Session, who: Any, values: dict[str, Any]) -> m.Instrument:
+def create_instrument(db: Session, who: Caller, values: dict[str, Any]) -> m.Instrument:
     if registers.instrument_by_serial(db, values["serial"]) is not None:
         raise conflict(f"an instrument with serial {values['serial']!r} exists", "serial")
     return create(db, who, m.Instrument(**values, created_at=utcnow()))
 
 
-def patch_instrument(db: Session, who: Any, instrument_id: int, values: dict[str, Any]) -> m.Instrument:
+def patch_instrument(db: Session, who: Caller, instrument_id: int, values: dict[str, Any]) -> m.Instrument:
     """``values``: the fields sent; a null clears a limit, other nulls are left out."""
     row = get_or_404(db, m.Instrument, instrument_id, "instrument")
     changes = {k: v for k, v in values.items() if v is not None or k in INSTRUMENT_LIMIT_FIELDS}
@@ -139,13 +139,13 @@ def get_campaign(db: Session, campaign_id: int) -> CampaignOut:
     return campaign_out(db, get_or_404(db, m.Campaign, campaign_id, "campaign"))
 
 
-def create_campaign(db: Session, who: Any, values: dict[str, Any]) -> CampaignOut:
+def create_campaign(db: Session, who: Caller, values: dict[str, Any]) -> CampaignOut:
     _check_campaign(db, values)
     row = create(db, who, m.Campaign(**values, created_by_id=who.user_id, created_at=utcnow()))
     return campaign_out(db, row)
 
 
-def patch_campaign(db: Session, who: Any, campaign_id: int, values: dict[str, Any]) -> CampaignOut:
+def patch_campaign(db: Session, who: Caller, campaign_id: int, values: dict[str, Any]) -> CampaignOut:
     row = get_or_404(db, m.Campaign, campaign_id, "campaign")
     if values.get("notes", "") is None:
         values["notes"] = ""
@@ -166,7 +166,7 @@ def search_stars(db: Session, catalog_id: int, **query: Any) -> list[m.Star]:
     return list(catalogs.search_stars(db, catalog_id, **query))
 
 
-def import_catalog(db: Session, who: Any, name: str, fmt: str, content: str,
+def import_catalog(db: Session, who: Caller, name: str, fmt: str, content: str,
                    description: str | None) -> m.StarCatalog:
     """Import a catalog file: the StarCal CSV or the OS-BSC fixed-width format."""
     name = registry_name(name)

@@ -21,6 +21,7 @@ from ..db.registers import existing_row, get_row
 from ..schemas import AuditOut, ReductionOut, SessionOut, SightingOut
 from . import pointing_models
 from . import sessions as session_service
+from .common import Caller
 from .errors import ApiError
 
 
@@ -63,7 +64,7 @@ def approved_record(s: m.ObservationSession, versions) -> dict | None:
             "verified": pinned is not None and sha256_of(pinned.report) == s.approved_report_sha256}
 
 
-def session_bundle(db: Session, session_id: int, who: Any, all_versions: bool = False) -> dict:
+def session_bundle(db: Session, session_id: int, who: Caller, all_versions: bool = False) -> dict:
     """Everything the review and report pages show about one session (JSON-ready); with
     ``all_versions`` also every reduction version in full (``reductions``, the export)."""
     s = session_service.load(db, session_id)
@@ -92,7 +93,7 @@ def session_bundle(db: Session, session_id: int, who: Any, all_versions: bool = 
     return out
 
 
-def decide(db: Session, who: Any, session_id: int, decision: str, comment: str,
+def decide(db: Session, who: Caller, session_id: int, decision: str, comment: str,
            override_reason: str | None) -> SessionOut:
     """Approve or return a submitted session, with the supervisor's comment."""
     values: dict[str, Any] = {"status": "approved" if decision == "approve" else "returned",
@@ -110,7 +111,7 @@ def _options_again(newest: m.Reduction | None) -> dict:
     return options
 
 
-def change_exclusion(state: Any, db: Session, who: Any, session_id: int, sighting_id: int,
+def change_exclusion(state: Any, db: Session, who: Caller, session_id: int, sighting_id: int,
                      excluded: bool, reason: str) -> tuple[SightingOut, ReductionOut]:
     """The flag, its audit entry (with the reason) and the new reduction version are stored in
     one transaction with the newest version's options: if the reduction fails, nothing is."""

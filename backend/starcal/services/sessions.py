@@ -26,7 +26,7 @@ from ..errors import InputError, Problem
 from ..exchange import Document, SightingIn, problems_from_validation
 from ..schemas import ReductionOut, SessionOut, SightingOut
 from . import pointing_models
-from .common import check_references, commit, get_or_404
+from .common import Caller, check_references, commit, get_or_404
 from .context import reduction_context, run_reduction
 from .errors import ApiError, conflict, forbidden
 
@@ -60,7 +60,7 @@ def load(db: Session, session_id: int) -> m.ObservationSession:
     return get_or_404(db, m.ObservationSession, session_id, "session")
 
 
-def ensure_owner(s: m.ObservationSession, who: Any) -> None:
+def ensure_owner(s: m.ObservationSession, who: Caller) -> None:
     """403 unless the caller owns the session or supervises; 409 once approved."""
     if s.observer_id != who.user_id and (not who.at_least("supervisor") or who.own_work_only):
         raise forbidden("observers and ingest station keys may change their own sessions only")
@@ -69,7 +69,7 @@ def ensure_owner(s: m.ObservationSession, who: Any) -> None:
                        "session or a new reduction version of an unapproved one", "status")
 
 
-def ensure_writer(s: m.ObservationSession, who: Any) -> None:
+def ensure_writer(s: m.ObservationSession, who: Caller) -> None:
     """:func:`ensure_owner`, and 409 while submitted: a submitted session is frozen."""
     ensure_owner(s, who)
     if s.status == "submitted":
@@ -79,7 +79,7 @@ def ensure_writer(s: m.ObservationSession, who: Any) -> None:
 # --- sessions ---------------------------------------------------------------------------
 
 
-def create_session(db: Session, who: Any, values: dict[str, Any]) -> SessionOut:
+def create_session(db: Session, who: Caller, values: dict[str, Any]) -> SessionOut:
     observer_id = values.pop("observer_id", None) or who.user_id
     if observer_id != who.user_id and (not who.at_least("supervisor") or who.own_work_only):
         raise forbidden("observers and ingest station keys create sessions for themselves only")
@@ -116,7 +116,7 @@ def get_session(db: Session, session_id: int) -> SessionOut:
     return session_out(db, load(db, session_id))
 
 
-def patch_session(db: Session, who: Any, session_id: int, values: dict[str, Any]) -> SessionOut:
+def patch_session(db: Session, who: Caller, session_id: int, values: dict[str, Any]) -> SessionOut:
     """Edit fields (owner or supervisor, not once approved) or move the status (the state
     machine :data:`TRANSITIONS`, the four-eyes rule, the approval pinned to a reduction)."""
     s = load(db, session_id)
@@ -175,7 +175,7 @@ def patch_session(db: Session, who: Any, session_id: int, values: dict[str, Any]
     return session_out(db, s)
 
 
-def _check_four_eyes(db: Session, s: m.ObservationSession, who: Any, override: str | None) -> list[str]:
+def _check_four_eyes(db: Session, s: m.ObservationSession, who: Caller, override: str | None) -> list[str]:
     """403 when ``who`` may not approve ``s``; an admin's reason overrides (returns the rules)."""
     conflicts = lifecycle.four_eyes_conflicts(db, s, who.user_id)
     if not conflicts:
@@ -280,7 +280,7 @@ def _sighting_out(row: Any, stored_now: bool) -> dict:
     return out
 
 
-def store_sightings(state: Any, who: Any, db: Session, session_id: int, items: list,
+def store_sightings(state: Any, who: Caller, db: Session, session_id: int, items: list,
                     single: bool) -> tuple[bytes, int]:
     """Store the validated sightings in one transaction; (the answer's JSON, its status: 201 when
     any was stored now, 200 when every one was already stored — a retry)."""
@@ -314,7 +314,7 @@ def sighting_of(db: Session, s: m.ObservationSession, sighting_id: int) -> m.Sig
     return row
 
 
-def exclude_sighting(db: Session, who: Any, session_id: int, sighting_id: int, excluded: bool,
+def exclude_sighting(db: Session, who: Caller, session_id: int, sighting_id: int, excluded: bool,
                      reason: str | None) -> SightingOut:
     """Exclude (with a reason) or re-include a sighting; the reading itself never changes."""
     s = load(db, session_id)
@@ -330,7 +330,7 @@ def exclude_sighting(db: Session, who: Any, session_id: int, sighting_id: int, e
 # --- stored reductions ------------------------------------------------------------------
 
 
-def reduce_session(state: Any, db: Session, who: Any, session_id: int,
+def reduce_session(state: Any, db: Session, who: Caller, session_id: int,
                    options: dict | None) -> ReductionOut:
     """Reduce the session's sightings (exclusions honoured) and store a new version.
 

@@ -8,20 +8,29 @@ from __future__ import annotations
 import logging
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Protocol
 
 from sqlalchemy.orm import Session
 
 from .. import methods
+from ..config import Settings
 from ..db import catalogs, eop_store
 from ..db import models as m
 from ..errors import InputError
+from ..exchange import Document
 from ..reductions import ReductionContext
 from . import reports
 from .common import jsonable
 from .errors import ApiError
 
 log = logging.getLogger("starcal.api")
+
+
+class AppState(Protocol):
+    """The app's state (``request.app.state``) as the services read it: the settings; its
+    ``__dict__`` keeps the per-process catalog caches."""
+
+    settings: Settings
 
 
 @dataclass
@@ -31,7 +40,7 @@ class ApiReductionContext(ReductionContext):
     eop_upload: dict | None = None
 
 
-def reduction_context(state: Any, db: Session, catalog_id: int | None,
+def reduction_context(state: AppState, db: Session, catalog_id: int | None,
                       with_eop: bool = True) -> ReductionContext:
     """Context for a reduction: the EOP upload in use, and the catalog (default: Hipparcos-2).
 
@@ -57,7 +66,7 @@ def reduction_context(state: Any, db: Session, catalog_id: int | None,
     return ApiReductionContext(catalog=catalog, eop_dir=eop_dir, eop_upload=eop_store.upload_ref(upload))
 
 
-def eop_in_use(state: Any, db: Session) -> tuple[m.EopUpload | None, Path | None]:
+def eop_in_use(state: AppState, db: Session) -> tuple[m.EopUpload | None, Path | None]:
     """The EOP upload in use (the database's, the same in every process) and the directory its
     table is kept in on this process (None: the bundled table only)."""
     upload = eop_store.active_upload(db)
@@ -73,7 +82,7 @@ def end_lookups(db: Session) -> None:
     db.rollback()
 
 
-def run_reduction(doc: Any, ctx: ReductionContext) -> dict:
+def run_reduction(doc: Document, ctx: ReductionContext) -> dict[str, Any]:
     """The method's reducer (from the registry, :mod:`starcal.methods`) with every failure
     answered as 4xx (the input could not be reduced); the report validated as its method's
     model (``starcal-report/1``).

@@ -21,11 +21,11 @@ from ..reductions import pointing_session as ps
 from . import pointing_models
 from . import sessions as session_service
 from .common import Caller, commit, get_or_404, jsonable
-from .context import end_lookups, reduction_context
+from .context import AppState, end_lookups, reduction_context
 from .errors import ApiError
 
 
-def fit_inputs(state: Any, db: Session, document: dict | None,
+def fit_inputs(state: AppState, db: Session, document: dict | None,
                session_id: int | None) -> tuple[Document | None, Any]:
     """The document and context a fit needs (none for a TPOINT file); the look-ups' transaction
     ends before the fit computes."""
@@ -46,7 +46,7 @@ def fit_inputs(state: Any, db: Session, document: dict | None,
     return doc, ctx
 
 
-def fit(state: Any, db: Session, body: Any) -> dict:
+def fit(state: AppState, db: Session, body: Any) -> dict:
     """Fit the model; the report equals ``starcal pointing fit --json``. Nothing is stored."""
     doc, ctx = fit_inputs(state, db, body.document, body.session_id)
     common = {"iterate": body.iterate, "clip_sigma": body.clip_sigma,
@@ -147,7 +147,7 @@ def get_model(db: Session, model_id: int) -> m.PointingModel:
     return get_or_404(db, m.PointingModel, model_id, "pointing model")
 
 
-def tpoint_file(state: Any, db: Session, session_id: int) -> tuple[str, int]:
+def tpoint_file(state: AppState, db: Session, session_id: int) -> tuple[str, int]:
     """A time-angle session's face-left points as a TPOINT ALTAZ file (text, session id)."""
     from ..reductions.tpoint_export import time_angle_tpoint
 

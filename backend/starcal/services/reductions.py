@@ -9,13 +9,15 @@ from sqlalchemy.orm import Session
 
 from ..db import reductions as store
 from ..db.sessions import HistoryFilter
-from ..exchange import parse_document, wants_skip_bad
+from ..exchange import Document, parse_document, wants_skip_bad
+from ..reductions import ReductionContext
 from ..schemas import ReductionHistoryItem
 from . import pointing_models
-from .context import end_lookups, reduction_context, run_reduction
+from .context import AppState, end_lookups, reduction_context, run_reduction
 
 
-def prepare(state: Any, db: Session, data: Any) -> tuple[Any, Any, Any]:
+def prepare(state: AppState, db: Session,
+            data: Any) -> tuple[Document, ReductionContext, dict[str, Any] | None]:
     """The look-ups of a stateless reduction (stored model, catalog, EOP), their transaction
     ended: (document, context, stored model or None). The reduction itself is :func:`compute`."""
     stored_model = pointing_models.apply_to_document(db, data)
@@ -26,7 +28,7 @@ def prepare(state: Any, db: Session, data: Any) -> tuple[Any, Any, Any]:
     return doc, ctx, model_info
 
 
-def compute(doc: Any, ctx: Any, model_info: dict | None) -> dict:
+def compute(doc: Document, ctx: ReductionContext, model_info: dict[str, Any] | None) -> dict[str, Any]:
     """Reduce; the report names the stored model used (no database access here)."""
     report = run_reduction(doc, ctx)
     if model_info is not None:
@@ -34,7 +36,7 @@ def compute(doc: Any, ctx: Any, model_info: dict | None) -> dict:
     return report
 
 
-def reduce(state: Any, db: Session, data: Any) -> dict:
+def reduce(state: AppState, db: Session, data: Any) -> dict[str, Any]:
     """Reduce an exchange document; nothing is stored. The report equals ``starcal reduce``'s."""
     doc, ctx, model_info = prepare(state, db, data)
     return compute(doc, ctx, model_info)

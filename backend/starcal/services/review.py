@@ -22,6 +22,7 @@ from ..schemas import AuditOut, ReductionOut, SessionOut, SightingOut
 from . import pointing_models
 from . import sessions as session_service
 from .common import Caller
+from .context import AppState
 from .errors import ApiError
 
 
@@ -111,7 +112,7 @@ def _options_again(newest: m.Reduction | None) -> dict:
     return options
 
 
-def change_exclusion(state: Any, db: Session, who: Caller, session_id: int, sighting_id: int,
+def change_exclusion(state: AppState, db: Session, who: Caller, session_id: int, sighting_id: int,
                      excluded: bool, reason: str) -> tuple[SightingOut, ReductionOut]:
     """The flag, its audit entry (with the reason) and the new reduction version are stored in
     one transaction with the newest version's options: if the reduction fails, nothing is."""

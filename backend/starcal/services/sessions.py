@@ -27,7 +27,7 @@ from ..exchange import Document, SightingIn, problems_from_validation
 from ..schemas import ReductionOut, SessionOut, SightingOut
 from . import pointing_models
 from .common import Caller, check_references, commit, get_or_404
-from .context import reduction_context, run_reduction
+from .context import AppState, reduction_context, run_reduction
 from .errors import ApiError, conflict, forbidden
 
 #: how many sightings one request may carry
@@ -250,7 +250,7 @@ def validate_sightings(data: Any) -> tuple[list[tuple[SightingIn, dict]], bool]:
     return out, single
 
 
-def _check_targets(state: Any, db: Session, catalog_id: int | None,
+def _check_targets(state: AppState, db: Session, catalog_id: int | None,
                    items: list[tuple[SightingIn, dict]], single: bool) -> None:
     from ..astro.stars import resolve_targets
 
@@ -280,7 +280,7 @@ def _sighting_out(row: Any, stored_now: bool) -> dict:
     return out
 
 
-def store_sightings(state: Any, who: Caller, db: Session, session_id: int, items: list,
+def store_sightings(state: AppState, who: Caller, db: Session, session_id: int, items: list,
                     single: bool) -> tuple[bytes, int]:
     """Store the validated sightings in one transaction; (the answer's JSON, its status: 201 when
     any was stored now, 200 when every one was already stored — a retry)."""
@@ -330,7 +330,7 @@ def exclude_sighting(db: Session, who: Caller, session_id: int, sighting_id: int
 # --- stored reductions ------------------------------------------------------------------
 
 
-def reduce_session(state: Any, db: Session, who: Caller, session_id: int,
+def reduce_session(state: AppState, db: Session, who: Caller, session_id: int,
                    options: dict | None) -> ReductionOut:
     """Reduce the session's sightings (exclusions honoured) and store a new version.
 

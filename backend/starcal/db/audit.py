@@ -9,13 +9,16 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from datetime import date, datetime
-from typing import Any, Protocol
+from typing import Any, Protocol, TypeVar
 
 from sqlalchemy import select
 from sqlalchemy.orm import Session
 
 from . import models as m
-from .base import utcnow
+from .base import Base, utcnow
+
+#: a mapped row (any of :mod:`starcal.db.models`)
+Row = TypeVar("Row", bound=Base)
 
 
 class Actor(Protocol):
@@ -79,14 +82,14 @@ def list_audit(db: Session, entity: str | None = None, entity_id: int | None = N
 # --- generic create / update with audit -------------------------------------------------
 
 
-def create(db: Session, actor: Actor | None, obj: Any) -> Any:
+def create(db: Session, actor: Actor | None, obj: Row) -> Row:
     db.add(obj)
     audit(db, actor, "create", obj)
     return obj
 
 
-def update(db: Session, actor: Actor | None, obj: Any, changes: dict[str, Any],
-           action: str = "update") -> Any:
+def update(db: Session, actor: Actor | None, obj: Row, changes: dict[str, Any],
+           action: str = "update") -> Row:
     before = snapshot(obj)
     for key, value in changes.items():
         setattr(obj, key, value)

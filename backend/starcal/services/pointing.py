@@ -18,6 +18,7 @@ from ..exchange import Document, parse_document
 from ..ranges import MAX_ID
 from ..reductions import pointing_model as pm
 from ..reductions import pointing_session as ps
+from ..reductions.common import ReductionContext
 from . import pointing_models
 from . import sessions as session_service
 from .common import Caller, commit, get_or_404, jsonable
@@ -26,10 +27,10 @@ from .errors import ApiError
 
 
 def fit_inputs(state: AppState, db: Session, document: dict | None,
-               session_id: int | None) -> tuple[Document | None, Any]:
-    """The document and context a fit needs (none for a TPOINT file); the look-ups' transaction
+               session_id: int | None) -> tuple[Document, ReductionContext] | None:
+    """The document and context a fit needs (None for a TPOINT file); the look-ups' transaction
     ends before the fit computes."""
-    doc, ctx = None, None
+    inputs: tuple[Document, ReductionContext] | None = None
     if document is not None:
         try:
             doc = parse_document(document)
@@ -37,25 +38,25 @@ def fit_inputs(state: AppState, db: Session, document: dict | None,
             for p in exc.problems:
                 p.field = f"document.{p.field}" if p.field else "document"
             raise
-        ctx = reduction_context(state, db, None)
+        inputs = doc, reduction_context(state, db, None)
     elif session_id is not None:
         s = get_or_404(db, m.ObservationSession, session_id, "session")
         _raw, doc = session_service.parsed_document(db, s, field="session_id")
-        ctx = reduction_context(state, db, s.catalog_id)
+        inputs = doc, reduction_context(state, db, s.catalog_id)
     end_lookups(db)
-    return doc, ctx
+    return inputs
 
 
 def fit(state: AppState, db: Session, body: Any) -> dict:
     """Fit the model; the report equals ``starcal pointing fit --json``. Nothing is stored."""
-    doc, ctx = fit_inputs(state, db, body.document, body.session_id)
+    inputs = fit_inputs(state, db, body.document, body.session_id)
     common = {"iterate": body.iterate, "clip_sigma": body.clip_sigma,
               "correlation_limit": body.correlation_limit, "fixed": body.fixed}
     if body.tpoint is not None:
         report = ps.fit_tpoint_text(body.tpoint, body.terms, excluded=body.excluded or (),
                                     azimuth_convention=body.azimuth_convention, **common)
-    elif doc is not None:
-        report = ps.fit_document(doc, ctx, body.terms, excluded=body.excluded, **common)
+    elif inputs is not None:
+        report = ps.fit_document(*inputs, body.terms, excluded=body.excluded, **common)
     else:  # the body names exactly one source (PointingFitIn)
         raise ApiError(422, "give exactly one of tpoint, document or session_id", "document")
     if body.session_id is not None:  # so a model stored from this report can say where it came from

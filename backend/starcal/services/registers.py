@@ -42,13 +42,13 @@ def unique_name(db: Session, model: registers.NamedTable, name: str | None, what
     return name
 
 
-def create(db: Session, who: Caller, row: Any) -> Any:
+def create(db: Session, who: Caller, row: audit_log.Row) -> audit_log.Row:
     audit_log.create(db, who, row)
     commit(db)
     return row
 
 
-def update(db: Session, who: Caller, row: Any, values: dict[str, Any]) -> Any:
+def update(db: Session, who: Caller, row: audit_log.Row, values: dict[str, Any]) -> audit_log.Row:
     audit_log.update(db, who, row, values)
     commit(db)
     return row

@@ -1,4 +1,4 @@
-"""Independent truth for frame bursts in an arc-length night: pyerfa ``atco13`` per frame.
+"""Independent truth for frame bursts (arc-length and time-angle nights): pyerfa ``atco13`` per frame.
 
 A phototheodolite reads Polaris and the stars in bursts: ``n_frames`` frames 20 ms apart
 (50 Hz), each at its own UTC, with the instrument's index errors (IA, IE) and Gaussian noise
@@ -126,3 +126,66 @@ def make_burst_night(seed: int, *, n_stars: int = 12, n_frames: int = 15, noise_
     return BurstNight(doc, np.array(diffs), labels[wrong_b],
                       list(range(wrong_b * n_frames, (wrong_b + 1) * n_frames)), int(cat.hip[wrong_hip_row]),
                       int(wild), labels[2 * wild_k + 1], n_frames, noise_arcsec)
+
+
+@dataclass
+class TimeAngleBursts:
+    """A time-angle night read in bursts through a known pointing model."""
+
+    doc: dict
+    model: dict[str, float]  # the TPOINT terms the readings went through (arcsec)
+    pointing_arcsec: np.ndarray  # (n_bursts, 2): each burst's own pointing error (ΔA cos E, ΔE)
+    wild_frame: int | None  # the index of the one wild frame, if any
+    wild_burst: str | None
+    n_frames: int
+
+
+def make_time_angle_bursts(seed: int, model: dict[str, float], *, n_bursts: int = 20, n_frames: int = 15,
+                           noise_arcsec: float = 0.5, pointing_arcsec: float = 2.0,
+                           wild_arcsec: float | None = None, gap_s: float = 60.0) -> TimeAngleBursts:
+    """``n_bursts`` bursts of ``n_frames`` frames (20 ms apart) on distinct bright stars 20°..80°
+    high, each frame the star's ``atco13`` observed place at its own UTC read through ``model``
+    (:func:`generators.pointing_truth.raw_from_model`), plus the burst's own pointing error
+    (Gaussian, ``pointing_arcsec`` per coordinate on the sky, shared by its frames: the
+    servo/tracker's settling for that pointing) and Gaussian frame noise ``noise_arcsec``.
+    With ``wild_arcsec`` one frame of one burst is that far off in elevation."""
+    from starcal.astro.stars import default_catalog
+
+    from .pointing_truth import EOP, METEO, SITE, raw_from_model
+
+    rng = np.random.default_rng(seed)
+    cat = default_catalog()
+    lat, lon, h = SITE["latitude_deg"], SITE["longitude_deg"], SITE["height_m"]
+    mjd0 = 60370.15 + float(rng.uniform(0.0, 0.2))
+    bright = np.flatnonzero(cat.mag < 4.0)
+    _, el0 = observe(cat, bright, np.full(bright.size, mjd0), lat, lon, h, EOP, METEO)
+    up = bright[(np.degrees(el0) > 20) & (np.degrees(el0) < 80)]
+    pick = rng.choice(up, size=n_bursts, replace=False)
+    frame_t = (np.arange(n_bursts) * gap_s)[:, None] + np.arange(n_frames)[None, :] * FRAME_STEP_S
+    idx = np.repeat(pick, n_frames)
+    mjd = mjd0 + frame_t.ravel() / 86400.0
+    az, el = observe(cat, idx, mjd, lat, lon, h, EOP, METEO)
+    raw_az, raw_el = raw_from_model(az, el, model)
+    point = rng.normal(0.0, pointing_arcsec, (n_bursts, 2))
+    n = idx.size
+    raw_az = raw_az + (np.repeat(point[:, 0], n_frames) + rng.normal(0, noise_arcsec, n)) * AS / np.cos(el)
+    raw_el = raw_el + (np.repeat(point[:, 1], n_frames) + rng.normal(0, noise_arcsec, n)) * AS
+    wild = wild_b = None
+    if wild_arcsec is not None:
+        b = int(rng.integers(0, n_bursts))
+        wild, wild_b = b * n_frames + int(rng.integers(1, n_frames - 1)), f"B{b}"
+        raw_el[wild] += wild_arcsec * AS
+    utc = iso(mjd)
+    doc = {
+        "format": "starcal-observations/1", "method": "time_angle", "site": SITE,
+        "eop": {"dut1_s": EOP[0], "xp_arcsec": EOP[1], "yp_arcsec": EOP[2]},
+        "sightings": [
+            {"target": f"HIP {int(cat.hip[idx[i]])}", "utc": utc[i], "burst": f"B{i // n_frames}",
+             "azimuth_deg": float(np.degrees(np.mod(raw_az[i], 2 * np.pi))),
+             "elevation_deg": float(np.degrees(raw_el[i])),
+             "pressure_hpa": METEO[0], "temperature_c": METEO[1], "relative_humidity": METEO[2],
+             "wavelength_um": METEO[3]}
+            for i in range(n)
+        ],
+    }
+    return TimeAngleBursts(doc, dict(model), point, wild, wild_b, n_frames)

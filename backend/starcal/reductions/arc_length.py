@@ -49,6 +49,7 @@ from ..astro.spherical import ARCSEC_PER_RAD, arc_rad
 from ..astro.stars import resolve_targets
 from ..errors import InputError
 from ..exchange import Document
+from . import bursts as frame_bursts
 from . import low_elevation
 from .arc_blunders import REJECT_SIGMA, screen, subset
 from .common import Readings, ReductionContext, eop_override, provenance
@@ -60,7 +61,7 @@ from .tolerance import OMEGA_RAD_S, PAPER_RULE_S, arc_change_rad, time_tolerance
 
 MODES = ("compensated", "classic")
 #: a burst is one pointing: its frames within this of each other (a tracker's burst lasts seconds)
-MAX_BURST_SPAN_S = 120.0
+MAX_BURST_SPAN_S = frame_bursts.MAX_SPAN_S
 #: the paper's 1" tolerance (5 min 24 s): the longest unbracketed Polaris–star gap without a warning
 MAX_GAP_S = PAPER_RULE_S["tolerance_1as_s"]
 OPTION_DEFAULTS: dict[str, Any] = {
@@ -205,12 +206,8 @@ class _Night:
         reps, rep_t = [], []
         for label, pos_list in groups.items():
             pos = np.array(pos_list, dtype=int)
-            span = float(np.ptp(self.t_s[pos])) if self.has_time else 0.0
-            if span > MAX_BURST_SPAN_S:
-                last = int(pos[int(np.argmax(self.t_s[pos]))])
-                raise InputError(f"burst {label!r} spans {span:.0f} s, more than {MAX_BURST_SPAN_S:g} s: a "
-                                 "burst is the frames of one pointing; give each pointing its own label",
-                                 f"sightings[{int(self.doc_index[last])}].burst")
+            if self.has_time:
+                frame_bursts.check_span(label, self.t_s[pos], self.doc_index[pos])
             rep = int(pos[0])
             for lon_name, lat_name in pairs:
                 lon, lat = getattr(self, lon_name), getattr(self, lat_name)

@@ -132,3 +132,34 @@ def screen_document(doc: Document, rows: list[SightingIn], index: np.ndarray,
                      "rejected frames are left out of the reduction",
              "time_origin_utc": None if t0 is None else t0.isoformat()}
     return keep, block
+
+
+#: a burst is one pointing: its frames within this of each other (a tracker's burst lasts seconds)
+MAX_SPAN_S = 120.0
+
+
+def check_span(label: str, t_s: np.ndarray, doc_index: np.ndarray) -> None:
+    """Refuse a burst whose frames (instants ``t_s``, document indices ``doc_index``) span more
+    than :data:`MAX_SPAN_S`, naming its latest frame's ``burst`` field."""
+    span = float(np.ptp(t_s)) if len(t_s) else 0.0
+    if span > MAX_SPAN_S:
+        last = int(doc_index[int(np.argmax(t_s))])
+        raise InputError(f"burst {label!r} spans {span:.0f} s, more than {MAX_SPAN_S:g} s: a "
+                         "burst is the frames of one pointing; give each pointing its own label",
+                         f"sightings[{last}].burst")
+
+
+def mean_direction(lon_rad: np.ndarray, lat_rad: np.ndarray) -> tuple[float, float]:
+    """The normalised mean of unit vectors (no azimuth wrap, exact at the zenith too)."""
+    c = np.cos(lat_rad)
+    x, y, z = np.mean(c * np.cos(lon_rad)), np.mean(c * np.sin(lon_rad)), np.mean(np.sin(lat_rad))
+    return float(np.arctan2(y, x) % (2 * np.pi)), float(np.arctan2(z, np.hypot(x, y)))
+
+
+def groups(labels: list[str | None]) -> dict[str, np.ndarray]:
+    """Positions of each burst label's frames (first appearance order); unlabelled frames left out."""
+    out: dict[str, list[int]] = {}
+    for position, label in enumerate(labels):
+        if label is not None:
+            out.setdefault(label, []).append(position)
+    return {k: np.array(v, dtype=int) for k, v in out.items()}

@@ -4,7 +4,8 @@
   encoder Az/El;
 * a time-angle session (exchange document, ``method: "time_angle"``): ideal = each star's
   computed observed place (topocentric, refracted with the reading's meteo), raw = the
-  reading as entered — the residuals of :mod:`.time_angle`, reused as they are.
+  reading as entered — the residuals of :mod:`.time_angle`, reused as they are; a frame
+  burst is one point (its mean), so the formal errors count pointings, not frames.
 
 Both give the report of :meth:`.pointing_model.PointingFit.to_dict` plus ``source`` and
 ``provenance``. :func:`correct_document` applies a stored model to an exchange document,
@@ -74,7 +75,10 @@ def points_from_time_angle(doc: Document, ctx: ReductionContext) -> tuple[pm.Poi
     el = np.radians([r["computed_elevation_deg"] for r in rows])
     raw_az = np.radians([r["azimuth_deg"] for r in rows])
     raw_el = np.radians([r["elevation_deg"] for r in rows])
-    data = pm.PointingData(az, el, raw_az, raw_el, [f"sightings[{r['sighting']}]" for r in rows])
+    # a frame burst is one point (time_angle: its mean), labelled by its burst
+    labels = [f"burst {r['burst']!r} (sightings[{r['sighting']}], {r['n_frames']} frames)" if "burst" in r
+              else f"sightings[{r['sighting']}]" for r in rows]
+    data = pm.PointingData(az, el, raw_az, raw_el, labels)
     face_r = {k: "face right: collimation, axis tilt and the vertical index change sign between faces; "
                  "the model is fitted to face-left readings (restore to include it anyway)"
               for k, r in enumerate(rows) if r.get("face") == "R"}

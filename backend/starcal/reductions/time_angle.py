@@ -13,16 +13,26 @@ approximate site is refused: an error of 0.5° in the site is 1800" in these res
 The station's coordinates must be astronomical (the instrument is levelled to the plumb
 line); geodetic (GNSS) ones are converted with the site's deflection of the vertical
 (:mod:`.deflection`), and the report says which it used.
+
+Frame bursts (:mod:`.bursts`; outlying frames already rejected within their burst) are one
+reading each, as in the arc-length method: the mean direction of the kept frames (unit
+vectors) at their mean instant against the mean of the computed places at each frame's own
+instant, so the star's motion during the burst is in both and ΔA cos E, ΔE are exact to
+first order. The frames of one pointing share its pointing error; counted one by one they
+would make n, σ of the mean and a pointing model's formal errors √(frames) too optimistic.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
+from astropy.time import TimeDelta
+
 from ..astro.places import Site, observed_places
 from ..astro.spherical import ARCSEC_PER_RAD, wrap_pi
 from ..errors import InputError
 from ..exchange import Document, SiteIn
+from . import bursts as frame_bursts
 from . import low_elevation
 from .common import ReductionContext, provenance
 from .deflection import SiteCoordinates, site_coordinates
@@ -68,25 +78,41 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
     places = observed_places(r.stars, r_utc, site, meteo=r.meteo, eo=r_eo, refraction=r.refraction_model)
     faces = [doc.sightings[i].face or "L" for i in r.index]
     az_read = reduced_azimuth_rad(r.azimuth_rad, faces)
-    daz = wrap_pi(az_read - places.azimuth_rad) * np.cos(places.elevation_rad) * ARCSEC_PER_RAD
-    de = (r.elevation_obs_rad - places.elevation_rad) * ARCSEC_PER_RAD
+    el_read = r.elevation_obs_rad
+    calc_az, calc_el, refr = places.azimuth_rad, places.elevation_rad, places.refraction_rad
+    positions = np.arange(len(r.index))
+    members: dict[int, np.ndarray] = {}
+    by_burst = frame_bursts.groups([doc.sightings[i].burst for i in r.index])
+    if by_burst:
+        az_read, el_read, calc_az, calc_el, refr, r_utc, positions, members = _collapse(
+            doc, r.index, by_burst, r_utc, az_read, el_read, calc_az, calc_el, refr)
+    calc_az_deg, calc_el_deg = ((np.degrees(calc_az), np.degrees(calc_el)) if by_burst
+                                else (places.azimuth_deg, places.elevation_deg))
+    daz = wrap_pi(az_read - calc_az) * np.cos(calc_el) * ARCSEC_PER_RAD
+    de = (el_read - calc_el) * ARCSEC_PER_RAD
     utc = [s + "Z" for s in r_utc.isot]
-    rows = [
-        {
-            "sighting": doc.source_index(int(i)),
+    rows = []
+    for k in positions:
+        row = {
+            "sighting": doc.source_index(int(r.index[k])),
             "target": str(r.stars.label[k] or r.targets[k]),
             "utc": utc[k],
             "face": faces[k],
             "azimuth_deg": float(np.degrees(az_read[k])),
-            "elevation_deg": float(np.degrees(r.elevation_obs_rad[k])),
-            "computed_azimuth_deg": float(places.azimuth_deg[k]),
-            "computed_elevation_deg": float(places.elevation_deg[k]),
-            "refraction_arcsec": float(places.refraction_rad[k] * ARCSEC_PER_RAD),
+            "elevation_deg": float(np.degrees(el_read[k])),
+            "computed_azimuth_deg": float(calc_az_deg[k]),
+            "computed_elevation_deg": float(calc_el_deg[k]),
+            "refraction_arcsec": float(refr[k] * ARCSEC_PER_RAD),
             "daz_cos_el_arcsec": float(daz[k]),
             "del_arcsec": float(de[k]),
         }
-        for k, i in enumerate(r.index)
-    ]
+        if int(k) in members:
+            row["burst"] = str(doc.sightings[int(r.index[k])].burst)
+            row["frames"] = [doc.source_index(int(r.index[q])) for q in members[int(k)]]
+            row["n_frames"] = len(row["frames"])
+        rows.append(row)
+    daz, de = daz[positions], de[positions]
+    faces = [faces[k] for k in positions]
     by_face = None
     if set(faces) == {"L", "R"}:
         is_r = np.array([f == "R" for f in faces])
@@ -114,4 +140,38 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
     }
     if skipped:
         report["skipped"] = skipped
+    if by_burst and isinstance(report["provenance"].get("bursts"), dict):
+        report["provenance"]["bursts"]["reading"] = BURST_READING
     return report
+
+
+BURST_READING = ("each burst is one reading: the mean direction (unit vectors) of its kept frames at "
+                 "their mean instant against the mean of the computed places at each frame's own "
+                 "instant; residuals, n, σ and a pointing-model fit count bursts, not frames")
+
+
+def _collapse(doc: Document, index: np.ndarray, by_burst: dict[str, np.ndarray], r_utc, az_read, el_read,
+              calc_az, calc_el, refr):
+    """Each burst's frames → one reading at its first frame's position (:data:`BURST_READING`);
+    a burst spanning more than :data:`.bursts.MAX_SPAN_S` is refused naming its field.
+    Returns the arrays with the means written in, the positions of the readings (time order
+    of the document as reduced) and {position: the burst's frame positions}."""
+    az_read, el_read = np.array(az_read, dtype=float), np.array(el_read, dtype=float)
+    calc_az, calc_el, refr = (np.array(x, dtype=float) for x in (calc_az, calc_el, refr))
+    t_s = (r_utc - r_utc[0]).sec
+    rep_t = np.array(t_s, dtype=float)
+    drop = np.zeros(len(index), dtype=bool)
+    members: dict[int, np.ndarray] = {}
+    for label, pos in by_burst.items():
+        frame_bursts.check_span(label, t_s[pos], np.array([doc.source_index(int(index[q])) for q in pos]))
+        rep = int(pos[0])
+        az_read[rep], el_read[rep] = frame_bursts.mean_direction(az_read[pos], el_read[pos])
+        calc_az[rep], calc_el[rep] = frame_bursts.mean_direction(calc_az[pos], calc_el[pos])
+        refr[rep] = float(np.mean(refr[pos]))
+        rep_t[rep] = float(np.mean(t_s[pos]))
+        members[rep] = pos
+        drop[pos[1:]] = True
+    utc = r_utc.copy()
+    reps = list(members)
+    utc[reps] = r_utc[0] + TimeDelta(rep_t[reps], format="sec")
+    return az_read, el_read, calc_az, calc_el, refr, utc, np.flatnonzero(~drop), members

@@ -138,6 +138,22 @@ class TimeAngleBursts:
     wild_frame: int | None  # the index of the one wild frame, if any
     wild_burst: str | None
     n_frames: int
+    ideal_az_rad: np.ndarray  # per frame: the atco13 observed (refracted) place
+    ideal_el_rad: np.ndarray
+
+    def truth_residuals_arcsec(self, frames: list[int]) -> tuple[float, float]:
+        """(ΔA cos E, ΔE) of the mean reading of ``frames`` against the mean ideal place
+        (unit-vector means; what one reading per burst must give)."""
+        rows = [self.doc["sightings"][i] for i in frames]
+        ra, re = _unit_mean(np.radians([r["azimuth_deg"] for r in rows]),
+                            np.radians([r["elevation_deg"] for r in rows]))
+        ia, ie = _unit_mean(self.ideal_az_rad[frames], self.ideal_el_rad[frames])
+        return (float((ra - ia + np.pi) % (2 * np.pi) - np.pi) * np.cos(ie) / AS, (re - ie) / AS)
+
+
+def _unit_mean(az, el):
+    v = np.array([np.cos(el) * np.cos(az), np.cos(el) * np.sin(az), np.sin(el)]).mean(axis=1)
+    return float(np.arctan2(v[1], v[0])), float(np.arctan2(v[2], np.hypot(v[0], v[1])))
 
 
 def make_time_angle_bursts(seed: int, model: dict[str, float], *, n_bursts: int = 20, n_frames: int = 15,
@@ -188,4 +204,4 @@ def make_time_angle_bursts(seed: int, model: dict[str, float], *, n_bursts: int 
             for i in range(n)
         ],
     }
-    return TimeAngleBursts(doc, dict(model), point, wild, wild_b, n_frames)
+    return TimeAngleBursts(doc, dict(model), point, wild, wild_b, n_frames, az, el)

@@ -25,7 +25,6 @@ would make n, σ of the mean and a pointing model's formal errors √(frames) to
 from __future__ import annotations
 
 import numpy as np
-
 from astropy.time import TimeDelta
 
 from ..astro.places import Site, observed_places

@@ -84,7 +84,7 @@ def test_one_reading_per_burst_matches_the_truth_and_a_wild_frame_is_rejected_in
         daz, de = night.truth_residuals_arcsec(row["frames"])
         assert row["daz_cos_el_arcsec"] == pytest.approx(daz, abs=0.002)
         assert row["del_arcsec"] == pytest.approx(de, abs=0.002)
-        assert row["azimuth_deg"] == pytest.approx(b["mean_azimuth_deg"], abs=1e-7)  # the screen: a plain mean
+        assert row["azimuth_deg"] == pytest.approx(b["mean_azimuth_deg"], abs=1e-7)  # screen: plain mean
     assert night.wild_frame not in rep["sightings"][int(night.wild_burst[1:])]["frames"]
     # the residual of the wild frame's burst is its pointing error (plus the model), not 30″/15
     daz, de = np.array([r["daz_cos_el_arcsec"] for r in rep["sightings"]]), np.array(

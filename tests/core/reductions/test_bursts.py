@@ -53,8 +53,9 @@ def test_outlying_frames_are_rejected_within_their_bursts(night):
     block = rep["provenance"]["bursts"]
     assert block["frames_rejected"] == 6
     assert [r["sighting"] for b in block["bursts"] for r in b["rejected"]] == list(blunders)
-    used = {r["sighting"] for r in rep["sightings"]}
-    # every other frame is reduced, each at its own instant
+    # every other frame is reduced, each at its own instant; a burst is one time-angle reading
+    assert len(rep["sightings"]) == 6
+    used = {f for r in rep["sightings"] for f in r["frames"]}
     assert used.isdisjoint(blunders) and len(used) == 6 * N_FRAMES - 6
     res = np.array([[r["daz_cos_el_arcsec"], r["del_arcsec"]] for r in rep["sightings"]])
     assert np.abs(res).max() < 5 * NOISE

@@ -38,7 +38,7 @@ from .strict_json import harden_router
 #: router modules under starcal.api.routes, included in this order under their own prefixes
 ROUTERS = (
     "health", "auth", "sessions", "reductions", "catalogs", "instruments", "sites", "eop",
-    "campaigns", "audit", "pointing", "pointing_models",
+    "campaigns", "audit", "pointing", "pointing_models", "methods",
     "planner",
     "history", "review", "exports", "tpoint_export",
 )
@@ -153,7 +153,7 @@ log = logging.getLogger("starcal")
 
 
 def _warm_history(database: Database) -> None:
-    from .routes.history import warm_cache
+    from ..db.history import warm_cache
 
     t0 = time.perf_counter()
     try:

@@ -73,10 +73,6 @@ def _create_private(path: Path) -> None:
     os.close(fd)
 
 
-def is_sqlite(url: str) -> bool:
-    return make_url(url).get_backend_name() == "sqlite"
-
-
 def make_engine(url: str, *, pool_size: int = 10) -> Engine:
     """An engine for ``url`` with the pragmas StarCal relies on."""
     u = make_url(url)
@@ -123,10 +119,6 @@ class Database:
         self.engine = engine or make_engine(url)
         self.sessionmaker = sessionmaker(self.engine, expire_on_commit=False, autoflush=True)
 
-    @property
-    def is_sqlite(self) -> bool:
-        return self.engine.dialect.name == "sqlite"
-
     @contextmanager
     def session(self) -> Iterator[Session]:
         """A session that commits on success and rolls back on any exception."""
@@ -140,3 +132,15 @@ class Database:
 
     def dispose(self) -> None:
         self.engine.dispose()
+
+
+def reachable(database: Database) -> bool:
+    """True when the database answers ``SELECT 1`` (any failure: not reachable)."""
+    from sqlalchemy import text
+
+    try:
+        with database.engine.connect() as conn:
+            conn.execute(text("SELECT 1"))
+    except Exception:  # any failure means "not reachable" here, reported, not raised
+        return False
+    return True

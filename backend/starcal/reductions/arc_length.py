@@ -60,8 +60,6 @@ from .skipping import prepare_skipping
 from .tolerance import OMEGA_RAD_S, PAPER_RULE_S, arc_change_rad, time_tolerance_s
 
 MODES = ("compensated", "classic")
-#: a burst is one pointing: its frames within this of each other (a tracker's burst lasts seconds)
-MAX_BURST_SPAN_S = frame_bursts.MAX_SPAN_S
 #: the paper's 1" tolerance (5 min 24 s): the longest unbracketed Polaris–star gap without a warning
 MAX_GAP_S = PAPER_RULE_S["tolerance_1as_s"]
 OPTION_DEFAULTS: dict[str, Any] = {
@@ -212,7 +210,7 @@ class _Night:
             for lon_name, lat_name in pairs:
                 lon, lat = getattr(self, lon_name), getattr(self, lat_name)
                 if lon is not None:
-                    lon[rep], lat[rep] = _mean_direction(lon[pos], lat[pos])
+                    lon[rep], lat[rep] = frame_bursts.mean_direction(lon[pos], lat[pos])
             self.t_s[rep] = float(np.mean(self.t_s[pos]))
             self.members[rep] = pos
             drop[pos[1:]] = True
@@ -228,13 +226,6 @@ class _Night:
         return build_units(self.order, self.key, self.is_ref, self.t_s, self.faces, self.labels, self.az,
                            self.doc_index, combine=only_face is None,
                            window_s=self.opts["face_window_s"], only_face=only_face)
-
-
-def _mean_direction(lon_rad: np.ndarray, lat_rad: np.ndarray) -> tuple[float, float]:
-    """The normalised mean of unit vectors (no azimuth wrap, exact at the zenith too)."""
-    c = np.cos(lat_rad)
-    x, y, z = np.mean(c * np.cos(lon_rad)), np.mean(c * np.sin(lon_rad)), np.mean(np.sin(lat_rad))
-    return float(np.arctan2(y, x) % (2 * np.pi)), float(np.arctan2(z, np.hypot(x, y)))
 
 
 def _ends(units, pairs: Pairs, lon, lat):

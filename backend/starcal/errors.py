@@ -2,23 +2,42 @@
 
 Every error names the input it is about (``field``: a dotted path such as
 ``sightings[3].elevation_deg``) and says what to do, because a field crew on a
-mountain cannot phone anyone.
+mountain cannot phone anyone. Every problem carries a stable ``code`` from
+:mod:`starcal.messages` and its ``params``, so a client can say it in its own language::
+
+    raise InputError.of("options.number_range", "options.reject_sigma", lo=2, hi=100)
+    problems.append(Problem.of("catalog.csv_required", f"row {n}.ra_deg"))
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import dataclasses
+from typing import Any
+
+from . import messages
 
 
-@dataclass
+@dataclasses.dataclass
 class Problem:
-    """One thing wrong with the input."""
+    """One thing wrong with the input: where, which message (code) with what (params)."""
 
     field: str | None
-    message: str
+    code: str
+    params: dict[str, Any] = dataclasses.field(default_factory=dict)
+    message: str = ""
 
-    def to_dict(self) -> dict[str, str | None]:
-        return {"field": self.field, "message": self.message}
+    @classmethod
+    def of(cls, code: str, where: str | None = None, /, **params: Any) -> Problem:
+        """The problem ``code`` (a key of :data:`starcal.messages.MESSAGES`) at ``where``."""
+        plain = messages.jsonable(params)
+        return cls(where, code, plain, messages.render(code, plain))
+
+    def at(self, where: str | None) -> Problem:
+        """The same problem about another field."""
+        return dataclasses.replace(self, field=where)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"field": self.field, "message": self.message, "code": self.code, "params": self.params}
 
 
 class StarCalError(Exception):
@@ -28,15 +47,22 @@ class StarCalError(Exception):
 class InputError(StarCalError, ValueError):
     """Bad input: one or more problems, each naming its field."""
 
-    def __init__(self, message: str, field: str | None = None, problems: list[Problem] | None = None):
-        self.problems = problems or [Problem(field, message)]
-        self.field = field if field is not None else self.problems[0].field
-        super().__init__(message if problems is None else "; ".join(
+    def __init__(self, problems: list[Problem]):
+        if not problems:
+            raise TypeError("an InputError needs at least one problem")
+        self.problems = list(problems)
+        self.field = self.problems[0].field
+        super().__init__(self.problems[0].message if len(self.problems) == 1 else "; ".join(
             f"{p.field}: {p.message}" if p.field else p.message for p in self.problems))
 
     @classmethod
+    def of(cls, code: str, where: str | None = None, /, **params: Any) -> InputError:
+        """One problem: ``InputError.of("options.bool", "options.reject_outliers")``."""
+        return cls([Problem.of(code, where, **params)])
+
+    @classmethod
     def collect(cls, problems: list[Problem]) -> InputError:
-        return cls(problems[0].message, problems[0].field, problems)
+        return cls(problems)
 
     def to_dict(self) -> dict:
         return {"detail": [p.to_dict() for p in self.problems]}
@@ -48,9 +74,8 @@ class UnknownStarError(InputError):
     def __init__(self, name: str, suggestions: list[str], field: str | None = "target"):
         self.name = name
         self.suggestions = suggestions
-        hint = f" Did you mean: {', '.join(suggestions)}?" if suggestions else ""
-        super().__init__(
-            f"unknown star {name!r}.{hint} Use a HIP number (e.g. 'HIP 11767'), a proper name, "
-            "a Bayer designation ('alpha UMi', 'α UMi') or a Chinese name ('勾陈一').",
-            field,
-        )
+        if suggestions:
+            problem = Problem.of("star.unknown_suggest", field, name=name, suggestions=", ".join(suggestions))
+        else:
+            problem = Problem.of("star.unknown", field, name=name)
+        super().__init__([problem])

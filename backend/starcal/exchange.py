@@ -26,7 +26,7 @@ from pydantic import (
     field_validator,
 )
 
-from . import jsontext, methods
+from . import jsontext, messages, methods
 from .errors import InputError, Problem
 from .ranges import (
     ELEVATION_DEG_RANGE,
@@ -213,33 +213,71 @@ def problems_from_validation(exc: ValidationError, prefix: str = "") -> list[Pro
     for err in exc.errors():
         loc = field_path(tuple(err.get("loc", ())))
         field = f"{prefix}.{loc}" if prefix and loc else (prefix or loc or None)
-        if err.get("type") == "extra_forbidden":
-            msg = "unknown field (check the spelling; see the exchange format in the README)"
-        elif err.get("type") == "finite_number":
-            msg = "must be a finite number (NaN and Infinity are not readings)"
-        else:
-            msg = type_message(err)
-        out.append(Problem(field, msg))
+        out.append(pydantic_problem(err, field, DOCUMENT_CODES))
     return out
 
 
-#: what strict types say when a value has the wrong JSON type
-TYPE_MESSAGES = {
-    "float_type": "must be a number (not text, true or false)",
-    "int_type": "must be a whole number (not text, true or false)",
-    "string_type": "must be text (in double quotes)",
-    "bool_type": "must be true or false",
-    "dict_type": "must be a JSON object",
-    "list_type": "must be a JSON list",
-    "model_type": "must be a JSON object",
+#: what strict types say when a value has the wrong JSON type (pydantic type → code)
+TYPE_CODES = {
+    "float_type": "type.number", "int_type": "type.integer", "string_type": "type.text",
+    "bool_type": "type.bool", "dict_type": "type.object", "list_type": "type.list",
+    "model_type": "type.object",
 }
+
+#: pydantic error types with a StarCal wording (in a request body)
+REQUEST_CODES = {
+    **TYPE_CODES, "extra_forbidden": "request.unknown_field", "finite_number": "request.finite_number",
+    "missing": "request.required",
+}
+
+#: the same in an exchange document (the wording points at the format)
+DOCUMENT_CODES = {**REQUEST_CODES, "extra_forbidden": "document.unknown_field",
+                  "finite_number": "document.finite_number"}
+
+#: pydantic error types kept in pydantic's words, with the ctx values that fill them
+PYDANTIC_CODES = {
+    "greater_than": ("range.gt", ("gt",)), "greater_than_equal": ("range.ge", ("ge",)),
+    "less_than": ("range.lt", ("lt",)), "less_than_equal": ("range.le", ("le",)),
+    "string_too_short": ("length.text_min", ("min_length",)),
+    "string_too_long": ("length.text_max", ("max_length",)),
+    "too_short": ("length.list_min", ("min_length", "actual_length")),
+    "too_long": ("length.list_max", ("max_length", "actual_length")),
+    "string_pattern_mismatch": ("text.pattern", ("pattern",)),
+    "literal_error": ("choice.one_of", ("expected",)), "enum": ("choice.one_of", ("expected",)),
+    "int_parsing": ("type.integer_text", ()), "int_from_float": ("type.integer_fraction", ()),
+    "float_parsing": ("type.number_text", ()), "bool_parsing": ("type.bool_text", ()),
+    "datetime_parsing": ("type.datetime", ("error",)), "datetime_from_date_parsing": ("type.datetime",
+                                                                                      ("error",)),
+    "datetime_type": ("type.datetime_type", ()), "date_parsing": ("type.date", ("error",)),
+    "date_from_datetime_parsing": ("type.date", ("error",)), "timezone_aware": ("type.timezone", ()),
+    "json_invalid": ("request.json_invalid", ("error",)),
+}
+
+
+def pydantic_problem(err: Any, field: str | None, codes: dict[str, str] = REQUEST_CODES) -> Problem:
+    """One pydantic error as a coded :class:`Problem`: StarCal's own codes (raised with
+    :func:`starcal.messages.pydantic_error`) keep their code and params; pydantic's types map to
+    a code whose params come from the error's ``ctx`` and whose text is pydantic's own."""
+    kind = str(err.get("type", ""))
+    ctx = err.get("ctx") or {}
+    if kind in codes:
+        return Problem.of(codes[kind], field)
+    if kind in messages.MESSAGES:  # a StarCal validator's refusal
+        return Problem(field, kind, messages.jsonable(ctx), str(err.get("msg", "")))
+    if kind == "json_invalid":
+        return Problem.of("request.json_invalid", field, error=str(ctx.get("error", "syntax error")))
+    if kind in PYDANTIC_CODES:
+        code, names = PYDANTIC_CODES[kind]
+        params = messages.jsonable({n: ctx.get(n) for n in names})
+        return Problem(field, code, params, type_message(err))
+    return Problem(field, "request.invalid", {"type": kind, "error": type_message(err)}, type_message(err))
 
 
 def type_message(err: dict) -> str:
     """A pydantic error's message in StarCal's words (types, value errors)."""
     kind = err.get("type", "")
-    if kind in TYPE_MESSAGES:
-        return TYPE_MESSAGES[kind]
+    if kind in TYPE_CODES:
+        return messages.MESSAGES[TYPE_CODES[kind]]
     msg = str(err.get("msg", "invalid"))
     return msg.removeprefix("Value error, ")
 
@@ -258,7 +296,7 @@ def parse_document(data: Any, skip_bad: bool = False) -> Document:
     valid sighting left) still fail the whole document.
     """
     if not isinstance(data, dict):
-        raise InputError("the document must be a JSON object", None)
+        raise InputError.of("exchange.document_must_json", None)
     try:
         return Document.model_validate(data)
     except ValidationError as exc:
@@ -305,8 +343,8 @@ def loads(text: str | bytes, skip_bad: bool = False, options: dict | None = None
     try:
         data = jsontext.loads(text, parse_constant=float)
     except json.JSONDecodeError as exc:
-        raise InputError(f"not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}",
-                         None) from None
+        raise InputError.of("body.not_valid_json_2", None, msg=exc.msg, lineno=exc.lineno,
+                            colno=exc.colno) from None
     if options and isinstance(data, dict):
         own = data.get("options")
         data["options"] = {**(own if isinstance(own, dict) else {}), **options}

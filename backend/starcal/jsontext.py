@@ -58,8 +58,8 @@ def loads(text: str | bytes, parse_constant: Callable[[str], Any] | None = None)
         return json.loads(text, object_pairs_hook=_pairs, parse_int=_int, parse_constant=parse_constant)
     except _Duplicate as exc:
         key = exc.args[0]
-        raise InputError(f"the key {key!r} is given twice in one JSON object: send each field "
-                         "once", key) from None
+        raise InputError.of("jsontext.key_given_twice", key, key=key) from None
     except _LongInt:
-        raise InputError(f"a number has more than {MAX_INT_DIGITS} digits: send readings as "
-                         "ordinary numbers", _key_of_long_int(text)) from None
+        raise InputError.of("jsontext.number_more_than",
+                            _key_of_long_int(text),
+                            max_int_digits=MAX_INT_DIGITS) from None

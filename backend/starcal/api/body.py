@@ -15,6 +15,7 @@ from fastapi import Request
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from .. import jsontext
+from ..errors import Problem
 from ..schemas import text_problem
 from .errors import ApiError
 
@@ -32,24 +33,27 @@ def _no_constants(name: str) -> float:
 async def read_json(request: Request) -> Any:
     raw = await request.body()
     if not raw.strip():
-        raise ApiError(422, "the request body is empty: send a JSON document", None)
+        raise ApiError.of(422, "body.request_body_empty", None)
     try:
         data = jsontext.loads(raw, parse_constant=_no_constants)
     except _Constant as exc:
         hit = _CONSTANT.search(raw)
         field = hit.group(1).decode("utf-8", "replace") if hit else None
-        raise ApiError(422, f"{exc.args[0]} is not valid JSON: a reading must be a finite number",
-                       field) from None
+        raise ApiError.of(422, "body.not_valid_json", field, args=exc.args[0]) from None
     except UnicodeDecodeError:
-        raise ApiError(400, "the body is not UTF-8 text", None) from None
+        raise ApiError.of(400, "body.body_not_utf", None) from None
     except json.JSONDecodeError as exc:
-        raise ApiError(422, f"not valid JSON: {exc.msg} at line {exc.lineno} column {exc.colno}",
-                       None) from None
+        raise ApiError.of(422,
+                          "body.not_valid_json_2",
+                          None,
+                          msg=exc.msg,
+                          lineno=exc.lineno,
+                          colno=exc.colno) from None
     except RecursionError:
-        raise ApiError(422, "JSON nested too deeply", None) from None
+        raise ApiError.of(422, "body.json_nested_too", None) from None
     found = text_problem(data)
     if found:
-        raise ApiError(422, found[1], found[0] or None)
+        raise ApiError.of(422, found[1], found[0] or None)
     return data
 
 
@@ -58,8 +62,8 @@ class BodyTooLarge(StarletteHTTPException):
     route's own reader) answers 413 through the app's error handler."""
 
     def __init__(self, max_bytes: int):
-        super().__init__(413, f"the body is larger than {max_bytes} bytes: send fewer "
-                              "sightings per request")
+        self.problem = Problem.of("request.too_large", None, max_bytes=max_bytes)
+        super().__init__(413, self.problem.message)
 
 
 class BodyLimit:
@@ -108,7 +112,7 @@ class BodyLimit:
                 await self._reject(send)
 
     async def _reject(self, send) -> None:
-        body = json.dumps({"detail": [{"field": None, "message": BodyTooLarge(self.max_bytes).detail}]}
+        body = json.dumps({"detail": [BodyTooLarge(self.max_bytes).problem.to_dict()]}
                           ).encode()
         await send({"type": "http.response.start", "status": 413,
                     "headers": [(b"content-type", b"application/json"),

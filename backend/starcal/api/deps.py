@@ -103,9 +103,9 @@ def current_principal(
         row = users.api_key_by_prefix(db, prefix) if prefix else None
         if row is None or row.revoked_at is not None or not same_hash(row.key_hash, hash_api_key(
                 api_key.strip())):
-            raise unauthorized("station key unknown or revoked: ask a supervisor for a new one")
+            raise unauthorized("deps.station_key_unknown")
         if not row.user.active:
-            raise unauthorized("the account of this station key is disabled")
+            raise unauthorized("deps.account_station_key")
         why = refusal(row.scope, request.method, request.url.path)
         if why:
             raise forbidden(why)
@@ -120,7 +120,7 @@ def current_principal(
         claims = read_token(request.app.state.secret_key, token)
         user = db.get(m.User, claims[0]) if claims is not None else None
         if user is None or not user.active or user.token_generation != claims[1]:
-            raise unauthorized("token invalid, expired or signed out: sign in again")
+            raise unauthorized("auth.token_invalid")
         who = Principal(user.id, user.username, user.role)
         _end_lookup(db)
         return who
@@ -137,7 +137,7 @@ def require_role(role: str) -> Callable[..., Principal]:
 
     def dependency(who: CurrentUser) -> Principal:
         if not who.at_least(role):
-            raise forbidden(f"this needs the {role} role; you are signed in as {who.role}")
+            raise forbidden("deps.needs_role_you", role=role, role_2=who.role)
         return who
 
     dependency.__name__ = f"require_{role}"

@@ -1,4 +1,7 @@
-"""Every error answer has one shape: ``{"detail": [{"field": ..., "message": ...}]}``.
+"""Every error answer has one shape: ``{"detail": [{"field", "message", "code", "params"}]}``.
+
+``code`` is a key of :data:`starcal.messages.MESSAGES` and ``params`` fill its template, so a
+client can answer in its own language; ``message`` is the English text.
 
 :class:`ApiError` carries an HTTP status; :class:`~starcal.errors.InputError` is 422;
 request validation errors are 422 with the offending field; an oversized body is 413.
@@ -8,33 +11,38 @@ A 5xx is a bug: the last-resort handler still answers JSON in the same shape.
 from __future__ import annotations
 
 import logging
+from typing import Any
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
 from fastapi.responses import JSONResponse
-from pydantic import BaseModel
+from pydantic import BaseModel, Field
 from sqlalchemy.exc import DataError, IntegrityError, OperationalError, StatementError
 from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from ..errors import InputError, Problem
-from ..exchange import field_path, type_message
+from ..exchange import field_path, pydantic_problem
 from ..services.errors import ApiError, conflict, forbidden, not_found  # noqa: F401  (re-exported)
 
 log = logging.getLogger("starcal.api")
 
+#: Starlette's own HTTP errors (no such route, wrong method) by status
+HTTP_CODES = {404: "http.not_found", 405: "http.method_not_allowed"}
+
 
 class ErrorItem(BaseModel):
     field: str | None
-    message: str
+    message: str = Field(description="English text of the code with its params filled in")
+    code: str = Field(description="Stable message code (docs/api.md, Error codes)")
+    params: dict[str, Any] = Field(description="Values the code's template names")
 
 
 class ErrorBody(BaseModel):
     detail: list[ErrorItem]
 
 
-def unauthorized(message: str = "sign in: send a bearer token (POST /api/v1/auth/token) or a "
-                 "station key in X-API-Key") -> ApiError:
-    return ApiError(401, message, "Authorization", headers={"WWW-Authenticate": "Bearer"})
+def unauthorized(code: str = "auth.sign_in", /, **params: Any) -> ApiError:
+    return ApiError.of(401, code, "Authorization", headers={"WWW-Authenticate": "Bearer"}, **params)
 
 
 def _described(text: str) -> dict:
@@ -61,19 +69,6 @@ def field_of(loc: tuple) -> str | None:
     return field_path(parts) or None
 
 
-def _message(err: dict) -> str:
-    kind = err.get("type", "")
-    if kind == "json_invalid":
-        return "not valid JSON: " + str(err.get("ctx", {}).get("error", "syntax error"))
-    if kind == "extra_forbidden":
-        return "unknown field (check the spelling)"
-    if kind == "finite_number":
-        return "must be a finite number (NaN and Infinity are not accepted)"
-    if kind == "missing":
-        return "required"
-    return type_message(err)
-
-
 def _json(status: int, problems: list[Problem], headers: dict | None = None) -> JSONResponse:
     return JSONResponse({"detail": [p.to_dict() for p in problems]}, status_code=status,
                         headers=headers)
@@ -90,41 +85,45 @@ def install(app: FastAPI) -> None:
         problems = []
         for e in exc.errors():
             where = field_of(tuple(e.get("loc", ())))
-            inner = (e.get("ctx") or {}).get("field") if e.get("type") == "storable" else None
-            if inner:
-                where = f"{where}.{inner}" if where else inner
-            problems.append(Problem(where, _message(e)))
-        return _json(422, problems or [Problem(None, "invalid request")])
+            if e.get("type") == "storable":  # schemas.Strict: a NUL, lone surrogate or NaN inside
+                ctx = e.get("ctx") or {}
+                inner = ctx.get("field")
+                if inner:
+                    where = f"{where}.{inner}" if where else inner
+                problems.append(Problem.of(str(ctx.get("code")), where))
+            else:
+                problems.append(pydantic_problem(e, where))
+        return _json(422, problems or [Problem.of("request.invalid_request")])
 
     @app.exception_handler(StarletteHTTPException)
     async def _http(_request: Request, exc: StarletteHTTPException) -> JSONResponse:
-        return _json(exc.status_code, [Problem(getattr(exc, "field", None), str(exc.detail))],
-                     getattr(exc, "headers", None))
+        problem = getattr(exc, "problem", None)
+        if not isinstance(problem, Problem):  # Starlette's own: no route, wrong method
+            code = HTTP_CODES.get(exc.status_code, "http.error")
+            problem = Problem(None, code, {"status": exc.status_code, "detail": str(exc.detail)},
+                              str(exc.detail))
+        return _json(exc.status_code, [problem], getattr(exc, "headers", None))
 
     @app.exception_handler(IntegrityError)
     async def _integrity(_request: Request, exc: IntegrityError) -> JSONResponse:
         log.info("integrity error: %s", exc.orig)
-        return _json(409, [Problem(None, "conflicts with a stored record (a name, serial or "
-                                         "client_id already in use, or a reference to a missing record)")])
+        return _json(409, [Problem.of("db.conflict")])
 
     @app.exception_handler(DataError)
     async def _data(_request: Request, exc: DataError) -> JSONResponse:
         log.info("data error: %s", exc.orig)
-        return _json(422, [Problem(None, "a value is out of the range the database stores "
-                                         "(a number too large, or text it cannot hold)")])
+        return _json(422, [Problem.of("db.out_of_range")])
 
     @app.exception_handler(StatementError)
     async def _statement(_request: Request, exc: StatementError) -> JSONResponse:
         log.warning("statement error: %s", exc.orig)
-        return _json(422, [Problem(None, "a value could not be stored: check numbers and text "
-                                         "for out-of-range or unprintable content")])
+        return _json(422, [Problem.of("db.not_storable")])
 
     @app.exception_handler(OverflowError)
     async def _overflow(_request: Request, exc: OverflowError) -> JSONResponse:
-        return _json(422, [Problem(None, f"a number is too large to look up or store ({exc})")])
+        return _json(422, [Problem.of("db.overflow", None, error=str(exc))])
 
     @app.exception_handler(OperationalError)
     async def _operational(_request: Request, exc: OperationalError) -> JSONResponse:
         log.error("database unavailable: %s", exc.orig)
-        return _json(503, [Problem(None, "the database is busy or unavailable; retry shortly")],
-                     {"Retry-After": "1"})
+        return _json(503, [Problem.of("db.unavailable")], {"Retry-After": "1"})

@@ -88,14 +88,16 @@ class SignIn:
         wait = self.throttle.retry_after(attempt.keys())
         if wait > 0:
             seconds = max(1, math.ceil(wait))
-            raise ApiError(429, f"too many failed sign-ins: wait {seconds} s before trying again",
-                           "username", headers={"Retry-After": str(seconds)})
+            raise ApiError.of(429,
+                              "login.too_many_failed",
+                              "username",
+                              headers={"Retry-After": str(seconds)},
+                              seconds=seconds)
         with self._lock:
             busy = self._pending >= self.queue_max
             self._pending += 0 if busy else 1
         if busy:
-            raise ApiError(429, "too many sign-ins at once: try again in a few seconds",
-                           "username", headers={"Retry-After": "2"})
+            raise ApiError.of(429, "login.too_many_sign", "username", headers={"Retry-After": "2"})
         try:
             user = await run_in_threadpool(lookup, db, attempt.username)
             ok = await asyncio.get_running_loop().run_in_executor(
@@ -109,8 +111,10 @@ class SignIn:
             self.throttle.failed(attempt.keys())
         await run_in_threadpool(_audit, db, user, attempt, ok)
         if not ok:
-            raise ApiError(401, "wrong username or password", "password",
-                           headers={"WWW-Authenticate": "Bearer"})
+            raise ApiError.of(401,
+                              "login.wrong_username_password",
+                              "password",
+                              headers={"WWW-Authenticate": "Bearer"})
         return user
 
 

@@ -15,6 +15,7 @@ import logging
 import re
 import uuid
 
+from ..errors import Problem
 from ..logs import request_id
 from .headers import security_headers
 
@@ -35,8 +36,7 @@ def incoming_or_new(headers: list[tuple[bytes, bytes]]) -> str:
 
 def error_body(rid: str) -> bytes:
     return json.dumps({
-        "detail": [{"field": None, "message": "internal server error: the server logged it with this "
-                    "request_id; please report it"}],
+        "detail": [Problem.of("server.internal").to_dict()],
         "request_id": rid,
     }).encode()
 

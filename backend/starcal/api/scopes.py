@@ -35,16 +35,15 @@ INGEST_ROUTES = tuple((method, re.compile(pattern)) for method, pattern in (
 
 
 def refusal(scope: str, method: str, path: str) -> str | None:
-    """Why a key of ``scope`` may not call ``method path``, or None when it may."""
+    """Why a key of ``scope`` may not call ``method path`` (a message code), or None when it may."""
     method = "GET" if method == "HEAD" else method.upper()
     if scope == "account":
         return None
     if scope == "read":
         if method in SAFE_METHODS:
             return None
-        return "this station key has the read scope: it may only read"
+        return "scopes.read_only"
     path = path.rstrip("/") or "/"
     if scope == "ingest" and any(m == method and p.fullmatch(path) for m, p in INGEST_ROUTES):
         return None
-    return ("this station key has the ingest scope: it may read plans and catalogs and record "
-            "sightings in its own sessions only (ask a supervisor for a key with another scope)")
+    return "scopes.ingest_only"

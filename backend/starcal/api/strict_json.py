@@ -23,7 +23,7 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 
 from .. import jsontext
 from ..db.security import split_api_key
-from ..errors import InputError
+from ..errors import InputError, Problem
 from .deps import current_principal
 from .errors import unauthorized
 from .security import read_token
@@ -32,9 +32,9 @@ from .security import read_token
 class BodyProblem(StarletteHTTPException):
     """A body refused while it is parsed (FastAPI lets HTTP exceptions through its parser)."""
 
-    def __init__(self, status: int, message: str, field: str | None):
-        super().__init__(status, message)
-        self.field = field
+    def __init__(self, status: int, problem: Problem):
+        super().__init__(status, problem.message)
+        self.problem = problem
 
 
 class StrictJsonRequest(Request):
@@ -45,7 +45,7 @@ class StrictJsonRequest(Request):
                 # NaN / Infinity are read as numbers so that the model refuses them by name
                 self._json = jsontext.loads(body, parse_constant=float)
             except InputError as exc:
-                raise BodyProblem(422, exc.problems[0].message, exc.problems[0].field) from None
+                raise BodyProblem(422, exc.problems[0]) from None
         return self._json
 
 
@@ -54,15 +54,15 @@ def _needs_caller(dependant: Dependant) -> bool:
 
 
 def credentials_problem(request: Request) -> str | None:
-    """Why the request's credentials cannot be valid (None: present and well-formed)."""
+    """Why the request's credentials cannot be valid, as a message code (None: present and well-formed)."""
     key = request.headers.get("x-api-key")
     if key:
-        return None if split_api_key(key.strip()) else "station key unknown or revoked"
+        return None if split_api_key(key.strip()) else "auth.key_unknown"
     scheme, _, token = request.headers.get("authorization", "").partition(" ")
     if scheme.lower() != "bearer" or not token:
-        return "sign in: send a bearer token (POST /api/v1/auth/token) or a station key in X-API-Key"
+        return "auth.sign_in"
     if read_token(request.app.state.secret_key, token.strip()) is None:
-        return "token invalid, expired or signed out: sign in again"
+        return "auth.token_invalid"
     return None
 
 

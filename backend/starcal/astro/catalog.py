@@ -164,19 +164,20 @@ def read_os_bsc(text: str, name: str = "os-bsc") -> tuple[Catalog, list[dict]]:
                 for k in ("parallax_mas", "pmra_cosdec_masyr", "pmdec_masyr", "rv_kms", "vmag")
             }
         except ValueError as exc:
-            problems.append(Problem(f"line {lineno}", f"not an OS-BSC record: {exc}"))
+            problems.append(Problem.of("catalog.not_os_bsc", f"line {lineno}", exc=exc))
             if len(problems) >= 10:
                 break
             continue
         if not (0.0 <= ra < 2 * math.pi + 1e-9 and -math.pi / 2 <= dec <= math.pi / 2):
-            problems.append(Problem(f"line {lineno}", "right ascension or declination out of range"))
+            problems.append(Problem.of("catalog.right_ascension_declination", f"line {lineno}"))
             continue
         implausible = astrometry_problems(
             _nan0(values["pmra_cosdec_masyr"]), _nan0(values["pmdec_masyr"]),
             _nan0(values["parallax_mas"]), _nan0(values["rv_kms"]), HIPPARCOS_EPOCH_JD_TT,
             min_parallax_mas=None)  # Hipparcos-2 as published: negative parallaxes are measured
         if implausible:
-            problems.extend(Problem(f"line {lineno}", f"HIP {hip}: {msg}") for _, msg in implausible)
+            problems.extend(Problem.of("catalog.star", f"line {lineno}", hip=hip, problem=msg)
+                            for _, msg in implausible)
             continue
         cols["hip"].append(hip)
         cols["ra_deg"].append(ra)
@@ -195,7 +196,7 @@ def read_os_bsc(text: str, name: str = "os-bsc") -> tuple[Catalog, list[dict]]:
     if problems:
         raise InputError.collect(problems)
     if not cols["hip"]:
-        raise InputError("the file holds no OS-BSC records", "file")
+        raise InputError.of("catalog.file_holds_no", "file")
     cat = _from_columns(name, cols, angles_in_rad=True, labels=labels)
     cat.description = "OS bright-star catalog (Hipparcos-2 astrometry, ICRS, epoch J1991.25 TT)"
     return cat, names
@@ -227,16 +228,16 @@ def read_csv(text: str, name: str = "csv") -> Catalog:
     header = [h.strip() for h in (reader.fieldnames or [])]
     missing = [c for c in ("ra_deg", "dec_deg") if c not in header]
     if missing:
-        raise InputError(
-            f"CSV header lacks {', '.join(missing)}; expected columns: {', '.join(CSV_COLUMNS)}",
-            "header",
-        )
+        raise InputError.of("catalog.csv_header_lacks",
+                            "header",
+                            missing=', '.join(missing),
+                            csv_columns=', '.join(CSV_COLUMNS))
     unknown = [h for h in header if h not in CSV_COLUMNS]
     if unknown:
-        raise InputError(
-            f"unknown CSV column(s) {', '.join(unknown)}; expected: {', '.join(CSV_COLUMNS)}",
-            "header",
-        )
+        raise InputError.of("catalog.unknown_csv_column",
+                            "header",
+                            unknown=', '.join(unknown),
+                            csv_columns=', '.join(CSV_COLUMNS))
     defaults = {
         "pmra_cosdec_masyr": 0.0, "pmdec_masyr": 0.0, "parallax_mas": 0.0, "rv_kms": 0.0,
         "mag": math.nan, "epoch_jd_tt": HIPPARCOS_EPOCH_JD_TT,
@@ -249,7 +250,7 @@ def read_csv(text: str, name: str = "csv") -> Catalog:
         try:
             hip = int(row.get("hip") or 0)
         except ValueError:
-            problems.append(Problem(f"row {rowno}.hip", f"not an integer: {row.get('hip')!r}"))
+            problems.append(Problem.of("catalog.not_integer", f"row {rowno}.hip", value=row.get('hip')))
             continue
         values = {}
         for key in ("ra_deg", "dec_deg", *defaults):
@@ -258,29 +259,32 @@ def read_csv(text: str, name: str = "csv") -> Catalog:
                 if key in defaults:
                     values[key] = defaults[key]
                     continue
-                problems.append(Problem(f"row {rowno}.{key}", "required"))
+                problems.append(Problem.of("request.required", f"row {rowno}.{key}"))
                 break
             try:
                 v = float(text_value)
             except ValueError:
-                problems.append(Problem(f"row {rowno}.{key}", f"not a number: {text_value!r}"))
+                problems.append(Problem.of("catalog.not_number",
+                                           f"row {rowno}.{key}",
+                                           text_value=text_value))
                 break
             if not math.isfinite(v) and key != "mag":
-                problems.append(Problem(f"row {rowno}.{key}", "must be finite"))
+                problems.append(Problem.of("catalog.must_finite", f"row {rowno}.{key}"))
                 break
             values[key] = v
         else:
             if not (0.0 <= values["ra_deg"] < 360.0):
-                problems.append(Problem(f"row {rowno}.ra_deg", "must be in [0, 360)"))
+                problems.append(Problem.of("catalog.must_0_360", f"row {rowno}.ra_deg"))
                 continue
             if not (-90.0 <= values["dec_deg"] <= 90.0):
-                problems.append(Problem(f"row {rowno}.dec_deg", "must be in [-90, 90]"))
+                problems.append(Problem.of("catalog.must_90_90", f"row {rowno}.dec_deg"))
                 continue
             implausible = astrometry_problems(
                 values["pmra_cosdec_masyr"], values["pmdec_masyr"], values["parallax_mas"],
                 values["rv_kms"], values["epoch_jd_tt"])
             if implausible:
-                problems.extend(Problem(f"row {rowno}.{key}", msg) for key, msg in implausible)
+                problems.extend(Problem.of(msg["code"], f"row {rowno}.{key}", **msg["params"])
+                                for key, msg in implausible)
                 continue
             cols["hip"].append(hip)
             for key, v in values.items():
@@ -291,7 +295,7 @@ def read_csv(text: str, name: str = "csv") -> Catalog:
     if problems:
         raise InputError.collect(problems)
     if not cols["hip"]:
-        raise InputError("the CSV holds no stars", "file")
+        raise InputError.of("catalog.csv_holds_no", "file")
     cat = _from_columns(name, cols, angles_in_rad=False, labels=labels)
     cat.description = f"imported CSV catalog {name!r}"
     return cat

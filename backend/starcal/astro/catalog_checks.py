@@ -19,6 +19,8 @@ from __future__ import annotations
 
 import math
 
+from ..messages import message_of
+
 MAX_PM_MASYR = 11_000.0
 MIN_PARALLAX_MAS = -1.0
 MAX_PARALLAX_MAS = 800.0
@@ -30,23 +32,21 @@ _J2000_JD = 2451545.0
 
 def astrometry_problems(pmra_cosdec_masyr: float, pmdec_masyr: float, parallax_mas: float,
                         rv_kms: float, epoch_jd_tt: float,
-                        min_parallax_mas: float | None = MIN_PARALLAX_MAS) -> list[tuple[str, str]]:
-    """(column, what is wrong) for each implausible value of one star (empty: plausible)."""
+                        min_parallax_mas: float | None = MIN_PARALLAX_MAS) -> list[tuple[str, dict]]:
+    """(column, message of :mod:`starcal.messages`) for each implausible value of one star (empty:
+    plausible)."""
     out = []
     pm = math.hypot(pmra_cosdec_masyr, pmdec_masyr)
     if pm > MAX_PM_MASYR:
-        out.append(("pmra_cosdec_masyr", f"proper motion {pm:.0f} mas/yr is over {MAX_PM_MASYR:.0f} "
-                                         "mas/yr (11\"/yr): proper motions are in mas/yr"))
+        out.append(("pmra_cosdec_masyr", message_of("catalog.proper_motion", pm=pm, max_pm=MAX_PM_MASYR)))
     low = -math.inf if min_parallax_mas is None else min_parallax_mas
     if not low <= parallax_mas <= MAX_PARALLAX_MAS:
-        out.append(("parallax_mas", f"parallax {parallax_mas:g} mas is outside "
-                                    f"{low:g} ... {MAX_PARALLAX_MAS:g} mas"))
+        out.append(("parallax_mas", message_of("catalog.parallax", parallax=parallax_mas, low=low,
+                                               high=MAX_PARALLAX_MAS)))
     if abs(rv_kms) > MAX_RV_KMS:
-        out.append(("rv_kms", f"radial velocity {rv_kms:g} km/s is over {MAX_RV_KMS:,.0f} km/s "
-                              "in magnitude: radial velocities are in km/s"))
+        out.append(("rv_kms", message_of("catalog.radial_velocity", rv=rv_kms, max_rv=MAX_RV_KMS)))
     year = 2000.0 + (epoch_jd_tt - _J2000_JD) / 365.25
     if not MIN_EPOCH_YEAR <= year <= MAX_EPOCH_YEAR:
-        out.append(("epoch_jd_tt", f"epoch {epoch_jd_tt:g} (year {year:.1f}) is outside "
-                                   f"{MIN_EPOCH_YEAR:.0f}-{MAX_EPOCH_YEAR:.0f}: give a TT Julian "
-                                   "date, e.g. 2448349.0625 for J1991.25"))
+        out.append(("epoch_jd_tt", message_of("catalog.epoch", epoch=epoch_jd_tt, year=year,
+                                              min_year=MIN_EPOCH_YEAR, max_year=MAX_EPOCH_YEAR)))
     return out

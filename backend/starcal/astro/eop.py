@@ -151,15 +151,11 @@ def read_iers_file(path: Path) -> iers.IERS_A:
     try:
         table = iers.IERS_A.open(str(path))
     except FileNotFoundError as exc:
-        raise InputError(f"no such file: {path}", "FILE") from exc
+        raise InputError.of("eop.no_such_file", "FILE", path=path) from exc
     except Exception as exc:  # astropy raises a variety of parse errors
-        raise InputError(
-            f"{path} is not an IERS finals2000A / Bulletin A file ({exc}). Download "
-            "finals2000A.all, finals2000A.data or finals2000A.daily from the IERS and try again.",
-            "FILE",
-        ) from exc
+        raise InputError.of("eop.not_iers_finals2000a", "FILE", path=path, exc=exc) from exc
     if len(table) == 0:
-        raise InputError(f"{path} holds no Earth-orientation rows", "FILE")
+        raise InputError.of("eop.holds_no_earth", "FILE", path=path)
     return table
 
 

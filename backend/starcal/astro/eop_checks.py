@@ -54,18 +54,24 @@ class _Flags:
 
     def check(self, flag: str, line_no: int) -> bool:
         if flag not in ("I", "P"):
-            raise _refuse(line_no, f"the {self.what} flag is {flag.strip() or 'blank'!r}: it must be "
-                                   "'I' (measured) or 'P' (predicted)")
+            raise _refuse(line_no,
+                          "eop_checks.line_flag_must",
+                          "content",
+                          what=self.what,
+                          value=flag.strip() or 'blank')
         if flag == "P" and self.predicted_since is None:
             self.predicted_since = line_no
         if flag == "I" and self.predicted_since is not None:
-            raise _refuse(line_no, f"a measured {self.what} value follows predicted ones (from line "
-                                   f"{self.predicted_since}): predictions come last")
+            raise _refuse(line_no,
+                          "eop_checks.line_measured_value",
+                          "content",
+                          what=self.what,
+                          predicted_since=self.predicted_since)
         return flag == "I"
 
 
-def _refuse(line_no: int, message: str, field: str = "content") -> InputError:
-    return InputError(f"line {line_no}: {message}; the file is not used", field)
+def _refuse(line_no: int, code: str, field: str = "content", /, **params: object) -> InputError:
+    return InputError.of(code, field, line_no=line_no, **params)
 
 
 def check_finals(text: str, field: str = "content") -> EopFileSummary:
@@ -84,16 +90,19 @@ def check_finals(text: str, field: str = "content") -> EopFileSummary:
             xp, yp, dut1 = _number(line[18:27]), _number(line[37:46]), _number(line[58:68])
             xp_b, yp_b, dut1_b = _number(line[134:144]), _number(line[144:154]), _number(line[154:165])
         except ValueError:
-            raise InputError(f"line {line_no}: not a finals2000A row (MJD in columns 8-15, x 19-27, "
-                             f"y 38-46, UT1-UTC 59-68); the file is not used", field) from None
+            raise InputError.of("eop_checks.line_not_finals2000a", field, line_no=line_no) from None
         if mjd is None or math.isnan(mjd):
-            raise _refuse(line_no, "no MJD in columns 8-15", field)
+            raise _refuse(line_no, "eop_checks.line_no_mjd", field)
         if prev is not None and mjd <= prev:
-            raise _refuse(line_no, f"MJD {mjd:.2f} does not follow {prev:.2f}: the dates must increase",
-                          field)
+            raise _refuse(line_no, "eop_checks.line_mjd_does", field, mjd=mjd, prev=prev)
         if prev is not None and mjd - prev > MAX_GAP_DAYS:
-            raise _refuse(line_no, f"{mjd - prev:.0f} days between MJD {prev:.2f} and {mjd:.2f} "
-                                   f"(at most {MAX_GAP_DAYS:.0f})", field)
+            raise _refuse(line_no,
+                          "eop_checks.line_days_between",
+                          field,
+                          value=mjd - prev,
+                          prev=prev,
+                          mjd=mjd,
+                          max_gap_days=MAX_GAP_DAYS)
         prev = mjd
         first = mjd if first is None else first
         n += 1
@@ -102,26 +111,33 @@ def check_finals(text: str, field: str = "content") -> EopFileSummary:
             values_ended_at = values_ended_at or line_no
             continue
         if values_ended_at is not None:
-            raise _refuse(line_no, f"values again after rows without any (from line {values_ended_at})",
-                          field)
+            raise _refuse(line_no, "eop_checks.line_values_again", field, values_ended_at=values_ended_at)
         if xp is not None or yp is not None:
             pm_flags.check(line[16:17], line_no)
             for name, v in (("x", xp), ("y", yp)):
                 if v is None or not abs(v) < MAX_POLE_ARCSEC:
-                    raise _refuse(line_no, f"polar motion {name} = {v} arcsec: |{name}| must be under "
-                                           f"{MAX_POLE_ARCSEC:g} arcsec", field)
+                    raise _refuse(line_no,
+                                  "eop_checks.line_polar_motion",
+                                  field,
+                                  name=name,
+                                  v=v,
+                                  max_pole_arcsec=MAX_POLE_ARCSEC)
         if dut1 is not None:
             if ut_flags.check(line[57:58], line_no):
                 last_measured = mjd
             if not abs(dut1) < MAX_DUT1_S:
-                raise _refuse(line_no, f"UT1-UTC = {dut1} s: |UT1-UTC| is always under "
-                                       f"{MAX_DUT1_S:g} s", field)
+                raise _refuse(line_no, "eop_checks.line_ut1_utc", field, dut1=dut1, max_dut1_s=MAX_DUT1_S)
         for name, v, limit, unit in (("Bulletin B x", xp_b, MAX_POLE_ARCSEC, "arcsec"),
                                      ("Bulletin B y", yp_b, MAX_POLE_ARCSEC, "arcsec"),
                                      ("Bulletin B UT1-UTC", dut1_b, MAX_DUT1_S, "s")):
             if v is not None and not abs(v) < limit:
-                raise _refuse(line_no, f"{name} = {v} {unit}: it must be under {limit:g} {unit} in "
-                                       "magnitude", field)
+                raise _refuse(line_no,
+                              "eop_checks.line_must_under",
+                              field,
+                              name=name,
+                              v=v,
+                              unit=unit,
+                              limit=limit)
     if first is None or prev is None:
-        raise InputError("the file holds no finals2000A rows; the file is not used", field)
+        raise InputError.of("eop_checks.file_holds_no", field)
     return EopFileSummary(n, first, prev, last_measured)

@@ -63,7 +63,7 @@ def run_check(args: argparse.Namespace) -> int:
     from . import emit
 
     if not args.file.is_file():
-        raise InputError(f"no such file: {args.file}", "FILE")
+        raise InputError.of("catalog.no_such_file", "FILE", file=args.file)
     text = args.file.read_text(encoding="utf-8")
     cat = read_csv(text, args.file.stem) if args.format == "csv" else read_os_bsc(text, args.file.stem)[0]
     out = {"name": cat.name, "n_stars": len(cat), "description": cat.description}

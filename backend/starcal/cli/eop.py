@@ -95,11 +95,11 @@ def run_load(args: argparse.Namespace) -> int:
     from . import emit
 
     if not args.file.is_file():
-        raise InputError(f"no such file: {args.file}", "FILE")
+        raise InputError.of("catalog.no_such_file", "FILE", file=args.file)
     try:
         content = args.file.read_text(encoding="utf-8")
     except UnicodeDecodeError:
-        raise InputError(f"{args.file} is not a text file (UTF-8)", "FILE") from None
+        raise InputError.of("eop.not_text_file", "FILE", file=args.file) from None
     settings, database = _store()
     try:
         with database.session() as s:
@@ -125,8 +125,7 @@ def run_activate(args: argparse.Namespace) -> int:
         with database.session() as s:
             row = s.get(m.EopUpload, args.upload_id)
             if row is None:
-                raise InputError(f"no EOP upload {args.upload_id}: `GET /api/v1/eop` lists them",
-                                 "UPLOAD_ID")
+                raise InputError.of("eop.no_eop_upload", "UPLOAD_ID", upload_id=args.upload_id)
             eop_store.activate(s, _CLI, row)
             s.flush()
             out = _report(row)

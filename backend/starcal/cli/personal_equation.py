@@ -32,11 +32,11 @@ def load_report(path_text: str, field: str, eop_dir=None) -> dict:
     """A report from ``path_text``; an observation file is reduced first."""
     path = Path(path_text)
     if not path.is_file():
-        raise InputError(f"no such file: {path}", field)
+        raise InputError.of("eop.no_such_file", field, path=path)
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
     except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise InputError(f"{path} is not JSON: {exc}", field) from None
+        raise InputError.of("personal_equation.not_json", field, path=path, exc=exc) from None
     if isinstance(data, dict) and "sightings" in data:
         from ..reductions import ReductionContext, reduce_document
 

@@ -91,11 +91,11 @@ def _read(name: str, what: str = "FILE") -> str:
         return sys.stdin.read()
     path = Path(name)
     if not path.is_file():
-        raise InputError(f"no such file: {path}", what)
+        raise InputError.of("eop.no_such_file", what, path=path)
     try:
         return path.read_text(encoding="utf-8")
     except UnicodeDecodeError:
-        raise InputError(f"{path} is not UTF-8 text", what) from None
+        raise InputError.of("pointing.not_utf_8", what, path=path) from None
 
 
 def fit_text(text: str, args: argparse.Namespace) -> dict:
@@ -156,7 +156,7 @@ def run_correct(args: argparse.Namespace) -> int:
     try:
         model = json.loads(_read(str(args.model), "--model"))
     except json.JSONDecodeError as exc:
-        raise InputError(f"not valid JSON: {exc.msg} at line {exc.lineno}", "--model") from None
+        raise InputError.of("pointing.not_valid_json", "--model", msg=exc.msg, lineno=exc.lineno) from None
     if isinstance(model, dict) and isinstance(model.get("terms"), dict):
         model = model["terms"]
     doc = correct_document(loads(_read(args.file)), model)

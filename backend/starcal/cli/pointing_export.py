@@ -32,18 +32,19 @@ def from_server(server: str, session_id: int) -> str:
 
     key = os.environ.get("STARCAL_API_KEY", "").strip()
     if not key:
-        raise InputError("set STARCAL_API_KEY to a station key to read from --server", "STARCAL_API_KEY")
+        raise InputError.of("pointing_export.set_starcal_api", "STARCAL_API_KEY")
     if not server.startswith(("http://", "https://")):
-        raise InputError(f"{server!r}: give the server's URL, e.g. http://starcal:8000", "--server")
+        raise InputError.of("pointing_export.give_server_s", "--server", server=server)
     with StationClient(server, key) as client:
         try:
             return client.request("GET", f"/api/v1/exports/sessions/{session_id}.tpoint").text
         except Refused as exc:
             field = "SESSION" if exc.status == 404 else None
-            raise InputError.collect([Problem(d.get("field") or field, f"{d.get('message')} "
-                                              f"(HTTP {exc.status})") for d in exc.detail]) from None
+            raise InputError.collect([Problem.of("client.refused", d.get("field") or field,
+                                                 message=d.get("message"), status=exc.status)
+                                      for d in exc.detail]) from None
         except Unreachable as exc:
-            raise InputError(f"server unreachable: {exc}", "--server") from None
+            raise InputError.of("pointing_export.server_unreachable", "--server", exc=exc) from None
 
 
 def from_database(session_id: int) -> str:
@@ -65,7 +66,7 @@ def from_database(session_id: int) -> str:
         with database.session() as db:
             s = db.get(m.ObservationSession, session_id)
             if s is None:
-                raise InputError(f"no session {session_id} in the database", "SESSION")
+                raise InputError.of("pointing_export.no_session_database", "SESSION", session_id=session_id)
             raw = sessions.session_document(db, s, sightings.list_sightings(db, s.id))
             row = db.get(m.StarCatalog, s.catalog_id) if s.catalog_id is not None else None
             catalog = catalogs.catalog_from_db(db, row.id) if row is not None and not row.is_default else None
@@ -76,8 +77,8 @@ def from_database(session_id: int) -> str:
                        else settings.eop_dir)
             caption = f"StarCal session {s.id}" + (f" {s.title}" if s.title else "")
     except SQLAlchemyError as exc:
-        raise InputError(f"cannot read the database ({type(exc).__name__}): is STARCAL_DATABASE_URL "
-                         "a migrated StarCal database (starcal serve --migrate-only)?", "SESSION") from None
+        raise InputError.of("pointing_export.cannot_read_database", "SESSION",
+                            name=type(exc).__name__) from None
     finally:
         database.dispose()
     try:
@@ -89,7 +90,7 @@ def from_database(session_id: int) -> str:
 
 def run_export(args: argparse.Namespace) -> int:
     if args.session < 1:
-        raise InputError("session ids start at 1", "SESSION")
+        raise InputError.of("pointing_export.session_ids_start", "SESSION")
     text = from_server(args.server, args.session) if args.server else from_database(args.session)
     if args.output is None:
         sys.stdout.write(text)

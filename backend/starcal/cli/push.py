@@ -44,21 +44,21 @@ def register(sub) -> None:
 def _key() -> str:
     key = os.environ.get(ENV_KEY, "").strip()
     if not key:
-        raise InputError(f"set {ENV_KEY} to the station key (a supervisor creates it: "
-                         "POST /api/v1/api-keys; it is shown once)", ENV_KEY)
+        raise InputError.of("push.set_station_key", ENV_KEY, env_key=ENV_KEY)
     return key
 
 
 def _server(url: str) -> str:
     if not url.startswith(("http://", "https://")):
-        raise InputError(f"{url!r}: give the server's URL, e.g. http://starcal:8000", "--server")
+        raise InputError.of("push.give_server_s", "--server", url=url)
     return url
 
 
 def _refused(exc, where: str) -> InputError:
     """A server refusal as an InputError (exit 2), its fields kept."""
-    problems = [Problem(d.get("field") or where, f"{d.get('message')} (HTTP {exc.status})")
-                for d in exc.detail] or [Problem(where, str(exc))]
+    problems = [Problem.of("client.refused", d.get("field") or where, message=d.get("message"),
+                           status=exc.status)
+                for d in exc.detail] or [Problem.of("client.error", where, error=str(exc))]
     return InputError.collect(problems)
 
 
@@ -71,7 +71,7 @@ def _file_sightings(path: Path, args: argparse.Namespace) -> tuple[dict, list[di
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError:
-        raise InputError(f"{path} is neither UTF-8 JSON nor a spool file", "FILE") from None
+        raise InputError.of("push.neither_utf_8", "FILE", path=path) from None
     doc = loads(text)  # every bad field named, exit 2
     raw = json.loads(text)  # valid now: the sightings are sent exactly as written
     digest = hashlib.sha256(data).hexdigest()
@@ -86,24 +86,22 @@ def run(args: argparse.Namespace) -> int:
     from . import emit
 
     if not 1 <= args.batch <= MAX_BATCH:
-        raise InputError(f"give 1..{MAX_BATCH} sightings per request", "--batch")
+        raise InputError.of("push.give_1_sightings", "--batch", max_batch=MAX_BATCH)
     if args.attempts < 1:
-        raise InputError("give at least 1 attempt", "--attempts")
+        raise InputError.of("push.give_least_1", "--attempts")
     path = Path(args.file)
     if not path.is_file():
-        raise InputError(f"no such file: {path}", "FILE")
+        raise InputError.of("eop.no_such_file", "FILE", path=path)
     client = StationClient(_server(args.server), _key(), backoff=Backoff(attempts=args.attempts))
     out: dict = {"server": client.server}
     try:
         if is_spool_file(path):
             if args.session is not None or args.create_session or args.spool is not None:
-                raise InputError("a spool keeps each sighting's session: leave out --session, "
-                                 "--create-session and --spool when FILE is a spool", "FILE")
+                raise InputError.of("push.spool_keeps_each", "FILE")
             spool = _open_spool(path, "FILE")
         else:
             if (args.session is None) == (not args.create_session):
-                raise InputError("give --session ID (the session to store into) or --create-session",
-                                 "--session")
+                raise InputError.of("push.give_session_id", "--session")
             doc, rows = _file_sightings(path, args)
             session_id = args.session
             if args.create_session:
@@ -126,9 +124,9 @@ def run(args: argparse.Namespace) -> int:
             except Refused as exc:
                 err = _refused(exc, "sightings")
                 if out.get("created_session"):
-                    err.problems.append(Problem("--create-session", f"session {out['session_id']} was "
-                                                "created and holds none of them: fix the file, then push "
-                                                f"it with --session {out['session_id']}"))
+                    err.problems.append(Problem.of("push.session_was_created",
+                                                   "--create-session",
+                                                   session_id=out['session_id']))
                 raise err from None
     finally:
         client.close()
@@ -153,4 +151,4 @@ def _open_spool(path, field: str):
     try:
         return Spool(path)
     except (ValueError, OSError) as exc:
-        raise InputError(str(exc), field) from None
+        raise InputError.of("client.error", field, error=str(exc)) from None

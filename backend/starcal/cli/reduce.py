@@ -39,8 +39,7 @@ def parse_options(items: list[str]) -> dict:
         key, sep, value = item.partition("=")
         key = key.strip()
         if not sep or not _KEY.match(key):
-            raise InputError(f"{item!r}: give KEY=VALUE with KEY an option name such as mode or "
-                             "fit_pointing_terms", "--option")
+            raise InputError.of("reduce.give_key_value", "--option", item=item)
         try:
             out[key] = json.loads(value)
         except json.JSONDecodeError:
@@ -60,7 +59,7 @@ def run(args: argparse.Namespace) -> int:
     else:
         path = Path(args.file)
         if not path.is_file():
-            raise InputError(f"no such file: {path}", "FILE")
+            raise InputError.of("eop.no_such_file", "FILE", path=path)
         text = path.read_text(encoding="utf-8")
     doc = loads(text, skip_bad=args.skip_bad, options=parse_options(args.option))
     if args.skip_bad:

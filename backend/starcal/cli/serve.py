@@ -50,9 +50,12 @@ def check_port_free(host: str, port: int) -> None:
             s.bind((host, port))
         except OSError as exc:
             if exc.errno == errno.EADDRINUSE:
-                raise InputError(f"port {port} on {host} is already in use (another starcal serve?): "
-                                 "stop that program or choose another --port", "--port") from None
-            raise InputError(f"cannot listen on {host}:{port}: {exc.strerror}", "--host") from None
+                raise InputError.of("serve.port_already_use", "--port", port=port, host=host) from None
+            raise InputError.of("serve.cannot_listen",
+                                "--host",
+                                host=host,
+                                port=port,
+                                strerror=exc.strerror) from None
 
 
 def register(sub) -> None:
@@ -121,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
     settings.data_dir.mkdir(parents=True, exist_ok=True)
     database = Database(settings.effective_database_url)
     if args.no_migrate and args.migrate_only:
-        raise InputError("--migrate-only and --no-migrate contradict each other", "--no-migrate")
+        raise InputError.of("serve.migrate_only_no", "--no-migrate")
     result = bootstrap(database, admin_password=settings.admin_password,
                        catalog_max_mag=settings.catalog_max_mag, migrate=not args.no_migrate)
     if result.catalog_loaded:

@@ -92,6 +92,8 @@ USERNAME_PATTERN = re.compile(r"[A-Za-z0-9_.@-]{1,64}")
 def check_new_credentials(username: str | None, password: str | None) -> None:
     """The rules the API's schemas state, for callers without them (the CLI)."""
     if username is not None and not USERNAME_PATTERN.fullmatch(username):
-        raise InputError("1 to 64 letters, digits or . _ @ -", "username")
+        raise InputError.of("accounts.1_64_letters", "username")
     if password is not None and not MIN_PASSWORD_LENGTH <= len(password) <= 200:
-        raise InputError(f"a password has {MIN_PASSWORD_LENGTH} to 200 characters", "password")
+        raise InputError.of("accounts.password_200_characters",
+                            "password",
+                            min_password_length=MIN_PASSWORD_LENGTH)

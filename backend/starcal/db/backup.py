@@ -32,10 +32,9 @@ PGDUMP_MAGIC = b"PGDMP"
 def backup(url: str, target: Path) -> str:
     """Write a backup of the database at ``url`` to ``target``; returns the format used."""
     if target.exists():
-        raise InputError(f"{target} exists: choose a new file name (a backup never overwrites)",
-                         "FILE")
+        raise InputError.of("backup.exists_choose_new", "FILE", target=target)
     if not target.parent.is_dir():
-        raise InputError(f"no such directory: {target.parent}", "FILE")
+        raise InputError.of("backup.no_such_directory", "FILE", parent=target.parent)
     tmp = target.with_name(f".{target.name}.{os.getpid()}.partial")
     u = make_url(url)
     try:
@@ -55,20 +54,19 @@ def backup(url: str, target: Path) -> str:
 def restore(url: str, source: Path) -> str:
     """Replace the database at ``url`` with the backup in ``source``; returns the format."""
     if not source.is_file():
-        raise InputError(f"no such file: {source}", "FILE")
+        raise InputError.of("backup.no_such_file", "FILE", source=source)
     with source.open("rb") as f:
         head = f.read(16)
     u = make_url(url)
     if u.get_backend_name() == "sqlite":
         if head != SQLITE_MAGIC:
-            raise InputError(f"{source} is not a SQLite backup (the database is SQLite)", "FILE")
+            raise InputError.of("backup.not_sqlite_backup", "FILE", source=source)
         _check_sqlite_backup(source)
         _sqlite_backup(source, _sqlite_path(u))
         kind = "sqlite"
     else:
         if not head.startswith(PGDUMP_MAGIC):
-            raise InputError(f"{source} is not a pg_dump custom-format file (the database is "
-                             "PostgreSQL)", "FILE")
+            raise InputError.of("backup.not_pg_dump", "FILE", source=source)
         _run(["pg_restore", "--clean", "--if-exists", "--no-owner", "--single-transaction",
               *_pg_args(u, dbname_flag=True), str(source)], u)
         kind = "pg_dump custom"
@@ -80,7 +78,7 @@ def restore(url: str, source: Path) -> str:
 
 def _sqlite_path(u: URL) -> Path:
     if not u.database or u.database == ":memory:":
-        raise InputError("an in-memory SQLite database cannot be backed up or restored", "database_url")
+        raise InputError.of("backup.memory_sqlite_database", "database_url")
     return Path(u.database)
 
 
@@ -101,7 +99,7 @@ def _check_sqlite_backup(source: Path) -> None:
     finally:
         con.close()
     if "alembic_version" not in names or "sessions" not in names:
-        raise InputError(f"{source} is a SQLite file but not a StarCal database", "FILE")
+        raise InputError.of("backup.sqlite_file_but", "FILE", source=source)
 
 
 def _pg_args(u: URL, dbname_flag: bool = False) -> list[str]:
@@ -127,11 +125,10 @@ def _schema_args(u: URL) -> list[str]:
 
 def _run(cmd: list[str], u: URL) -> None:
     if shutil.which(cmd[0]) is None:
-        raise InputError(f"{cmd[0]} is not installed: install the PostgreSQL client tools "
-                         "(e.g. apt-get install postgresql-client)", "database_url")
+        raise InputError.of("backup.not_installed_install", "database_url", cmd=cmd[0])
     env = dict(os.environ)
     if u.password:
         env["PGPASSWORD"] = u.password
     done = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if done.returncode != 0:
-        raise InputError(f"{cmd[0]} failed: {done.stderr.strip()[:2000]}", "FILE")
+        raise InputError.of("backup.failed", "FILE", cmd=cmd[0], strip=done.stderr.strip()[:2000])

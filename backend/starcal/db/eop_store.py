@@ -50,7 +50,10 @@ def checked(filename: str, content: str, field: str = "content") -> tuple[EopFil
         try:
             read_iers_file(path)
         except InputError as exc:
-            raise InputError(exc.problems[0].message.replace(str(path), filename), field) from None
+            p = exc.problems[0]  # the temporary file's path → the uploaded file's name
+            raise InputError.of(p.code, field, **{k: v.replace(str(path), filename) if isinstance(v,
+                                                                                                  str) else v
+                                                  for k, v in p.params.items()}) from None
 
     def iso(mjd: float | None) -> str:
         return "-" if mjd is None else Time(mjd, format="mjd", scale="utc").strftime("%Y-%m-%d")

@@ -85,19 +85,18 @@ def plan_arc_length(
     problems: list[Problem] = []
     check_site(site, problems)
     if not (0.0 <= o.min_elevation_deg < o.max_elevation_deg <= 89.0):
-        problems.append(Problem("min_elevation_deg",
-                                "the band needs 0 ≤ min_elevation_deg < max_elevation_deg ≤ 89"))
+        problems.append(Problem.of("arc_length.band_needs_0", "min_elevation_deg"))
     if not (1 <= o.n_stars <= 60):
-        problems.append(Problem("n_stars", "choose between 1 and 60 stars"))
+        problems.append(Problem.of("arc_length.choose_between_1", "n_stars"))
     if not (60.0 <= o.window_s <= 6 * 3600.0):
-        problems.append(Problem("window_s", "the window must be between 60 s and 6 h"))
+        problems.append(Problem.of("arc_length.window_must_between", "window_s"))
     if problems:
         raise InputError.collect(problems)
     cat = catalog if catalog is not None else default_catalog()
     start = Time(start_utc, scale="utc")
     pol = cat.index_of_hip(POLARIS_HIP)
     if pol is None:
-        raise InputError("the catalog holds no Polaris (HIP 11767)", "catalog")
+        raise InputError.of("arc_length.catalog_holds_no", "catalog")
     cand = bright(cat, o.max_mag)
     cand = cand[cand != pol]
     idx = np.concatenate([[pol], cand])

@@ -45,11 +45,11 @@ def plan_equal_altitude(
     problems: list[Problem] = []
     check_site(site, problems)
     if not (10.0 <= o.altitude_deg <= 80.0):
-        problems.append(Problem("altitude_deg", "choose an altitude between 10° and 80°"))
+        problems.append(Problem.of("equal_altitude.choose_altitude_between", "altitude_deg"))
     if not (3 <= o.n_stars <= 40):
-        problems.append(Problem("n_stars", "choose between 3 and 40 stars (the standard asks 12–16)"))
+        problems.append(Problem.of("equal_altitude.choose_between_3", "n_stars"))
     if not (600.0 <= o.window_s <= 4 * 3600.0):
-        problems.append(Problem("window_s", "the window must be between 10 min and 4 h"))
+        problems.append(Problem.of("equal_altitude.window_must_between", "window_s"))
     if problems:
         raise InputError.collect(problems)
     cat = catalog if catalog is not None else default_catalog()

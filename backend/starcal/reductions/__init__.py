@@ -32,7 +32,7 @@ def reduce_document(doc: Document | dict, context: ReductionContext | None = Non
         doc = parse_document(doc, skip_bad=wants_skip_bad(doc))
     reducer = _reducers().get(doc.method)
     if reducer is None:
-        raise InputError(f"unknown method {doc.method!r}", "method")
+        raise InputError.of("reductions.unknown_method", "method", method=doc.method)
     return reducer(doc, context or ReductionContext())
 
 

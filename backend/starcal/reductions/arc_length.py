@@ -82,7 +82,7 @@ def _number(opts: dict, name: str, minimum: float) -> float:
     value = opts[name]
     if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value) \
             or value < minimum:
-        raise InputError(f"must be a number ≥ {minimum:g} (seconds)", f"options.{name}")
+        raise InputError.of("arc_length.must_number_seconds", f"options.{name}", minimum=minimum)
     return float(value)
 
 
@@ -92,21 +92,23 @@ def options_of(doc: Document) -> tuple[dict, list[str]]:
     warnings = [f"option {k!r} is not an arc_length option and was ignored"
                 for k in doc.options if k not in OPTION_DEFAULTS and k not in low_elevation.OPTIONS]
     if opts["mode"] not in (None, *MODES):
-        raise InputError(f"unknown mode {opts['mode']!r}: use 'compensated' or 'classic'", "options.mode")
+        raise InputError.of("arc_length.unknown_mode_use", "options.mode", mode=opts['mode'])
     if opts["pairing"] not in PAIRINGS:
-        raise InputError(f"unknown pairing {opts['pairing']!r}: use one of {', '.join(PAIRINGS)}",
-                         "options.pairing")
+        raise InputError.of("arc_length.unknown_pairing_use",
+                            "options.pairing",
+                            pairing=opts['pairing'],
+                            pairings=', '.join(PAIRINGS))
     for name, minimum in (("bracket_max_s", 0.0), ("face_window_s", 0.0), ("time_uncertainty_s", 0.0),
                           ("max_gap_s", 0.0)):
         opts[name] = _number(opts, name, minimum)
     if not isinstance(opts["reject_outliers"], bool):
-        raise InputError("must be true or false", "options.reject_outliers")
+        raise InputError.of("type.bool", "options.reject_outliers")
     value = opts["reject_sigma"]
     if isinstance(value, bool) or not isinstance(value, int | float) or not 2.0 <= value <= 100.0:
-        raise InputError("must be a number from 2 to 100 (the k of |v| > k·s)", "options.reject_sigma")
+        raise InputError.of("arc_length.must_number_from", "options.reject_sigma")
     opts["reject_sigma"] = float(value)
     if not isinstance(opts["reference_target"], str) or not opts["reference_target"].strip():
-        raise InputError("give the reference star's name, e.g. 'Polaris'", "options.reference_target")
+        raise InputError.of("arc_length.give_reference_star", "options.reference_target")
     if opts["fit_pointing_terms"] is not None:
         opts["fit_pointing_terms"] = _fit_terms(opts["fit_pointing_terms"])
     return opts, warnings
@@ -118,13 +120,13 @@ def _fit_terms(value) -> list[str]:
     if isinstance(value, str):
         value = value.split(",")
     if not isinstance(value, list | tuple) or not all(isinstance(t, str) for t in value):
-        raise InputError('give a list of term names, e.g. ["IE", "CA", "NPAE"]', field)
+        raise InputError.of("arc_length.give_list_term", field)
     from .pointing_model import check_terms
 
     try:
         return list(check_terms(value))
     except InputError as exc:
-        raise InputError(exc.problems[0].message, field) from None
+        raise InputError([exc.problems[0].at(field)]) from None
 
 
 def _epoch(opts: dict) -> Time:
@@ -134,8 +136,7 @@ def _epoch(opts: dict) -> Time:
     except ValueError:
         when = None
     if value is None or when is None or when.tzinfo is None:
-        raise InputError("classic mode without UTC on the sightings needs the night's date here, "
-                         "as ISO 8601 UTC (e.g. '2024-03-01T20:00:00Z')", "options.epoch_utc")
+        raise InputError.of("arc_length.classic_mode_without", "options.epoch_utc")
     return Time(when.astimezone(UTC).replace(tzinfo=None), scale="utc")
 
 
@@ -326,8 +327,7 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
                  ctx.effective_catalog, site if mode == "compensated" else None, eop_override(doc),
                  ctx.eop_dir)
     if not scr.kept.any():
-        raise InputError("every pair was rejected as a blunder: check the targets, or reduce with "
-                         "options.reject_outliers = false to see the raw pairs", "sightings")
+        raise InputError.of("arc_length.every_pair_was", "sightings")
     pairs = subset(every, scr.kept)
     ev = evaluate(night, units, pairs, mode)
     rows = pair_rows(night, units, pairs, ev)
@@ -469,7 +469,7 @@ def _faces(night: _Night, mode: str, ev_combined: dict, n: int, bad_doc: set[int
                                night.opts["bracket_max_s"], _unit_field(night, units))
             pairs = _without(night, units, pairs, bad_doc)
             if not len(pairs):
-                raise InputError("every pair of this face uses a rejected sighting", "sightings")
+                raise InputError.of("arc_length.every_pair_face", "sightings")
         except InputError as exc:
             out[face] = {"pointing_error_arcsec": None, "sigma_arcsec": None, "n_pairs": 0,
                          "note": str(exc)}

@@ -239,9 +239,11 @@ def fit_arc_terms(
     m = len(fitted)
     cols = [names.index(t) for t in fitted]
     if m and good.sum() - m < 1:
-        raise InputError(f"{int(good.sum())} pairs are too few for {m} observable terms "
-                         f"({', '.join(fitted)}): need at least one more pair than terms",
-                         "options.fit_pointing_terms")
+        raise InputError.of("arc_pointing.pairs_too_few",
+                            "options.fit_pointing_terms",
+                            sum=int(good.sum()),
+                            m=m,
+                            fitted=', '.join(fitted))
     x = np.zeros(m)
     err = np.zeros(m)
     corr = np.eye(m)
@@ -294,14 +296,13 @@ def fit_pairs(pairs: Sequence[Mapping], terms: Iterable[str], *, clip_sigma: flo
     ``polaris_azimuth_deg`` … ``star_elevation_deg``, ``d_minus_k_arcsec``, ``face``,
     ``polaris_face``). Refraction's slope is not in the report: rates are taken as 1."""
     if not pairs:
-        raise InputError("no pairs to fit", "pairs")
+        raise InputError.of("arc_pointing.no_pairs_fit", "pairs")
     try:
         p_az, p_el, s_az, s_el = np.radians([
             [p["polaris_azimuth_deg"], p["polaris_elevation_deg"], p["star_azimuth_deg"],
              p["star_elevation_deg"]] for p in pairs]).T
     except KeyError as exc:
-        raise InputError(f"the pairs lack {exc.args[0]}: use an arc-length report of this version",
-                         "pairs") from None
+        raise InputError.of("arc_pointing.pairs_lack_use", "pairs", args=exc.args[0]) from None
     y = [p["d_minus_k_arcsec"] for p in pairs]
     return fit_arc_terms(p_az, p_el, s_az, s_el, y, terms,
                          polaris_face=np.array([_face_sign(p.get("polaris_face")) for p in pairs]),

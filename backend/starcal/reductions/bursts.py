@@ -59,8 +59,11 @@ def screen(labels: list[str], targets: list[str], az_deg: np.ndarray, el_deg: np
     first[g[::-1]] = np.arange(len(g))[::-1]
     for i in range(len(g)):
         if targets[i] != targets[first[g[i]]]:
-            raise InputError(f"burst {names[g[i]]!r} mixes {targets[first[g[i]]]!r} and {targets[i]!r}: "
-                             "a burst is the frames of one star", f"sightings[{sightings[i]}].burst")
+            raise InputError.of("bursts.burst_mixes_burst",
+                                f"sightings[{sightings[i]}].burst",
+                                names=names[g[i]],
+                                targets=targets[first[g[i]]],
+                                targets_2=targets[i])
     daz = (az_deg - az_deg[first][g] + 180.0) % 360.0 - 180.0
     de = el_deg - el_deg[first][g]
     x, y = daz * np.cos(np.radians(el_deg)) * 3600.0, de * 3600.0

@@ -82,7 +82,5 @@ def site_coordinates(site: SiteIn | None) -> SiteCoordinates:
     xi, eta = site.deflection_xi_arcsec, site.deflection_eta_arcsec
     if (xi is None) != (eta is None):
         missing = "site.deflection_eta_arcsec" if eta is None else "site.deflection_xi_arcsec"
-        raise InputError("give both components of the deflection of the vertical (ξ north, η east, "
-                         "arcsec) to convert geodetic coordinates to astronomical, or neither for "
-                         "astronomical coordinates", missing)
+        raise InputError.of("deflection.give_both_components", missing)
     return SiteCoordinates(xi, eta)

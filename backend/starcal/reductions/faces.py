@@ -96,11 +96,9 @@ def build_units(
         ):
             if abs(wrap_pi(az_rad[j] - az_rad[i])) > MAX_FACE_DISAGREEMENT_RAD:
                 r = i if faces[i] == "R" else j
-                problems.append(Problem(
-                    f"sightings[{int(doc_index[r])}].azimuth_deg",
-                    "face-right azimuth disagrees with its face-left partner by "
-                    f"{np.degrees(abs(wrap_pi(az_rad[j] - az_rad[i]))):.1f}° after removing 180°: give "
-                    "face-right azimuths as read on the circle (about face-left + 180°)"))
+                problems.append(Problem.of("faces.face_right_azimuth",
+                                           f"sightings[{int(doc_index[r])}].azimuth_deg",
+                                           wrap_pi=np.degrees(abs(wrap_pi(az_rad[j] - az_rad[i])))))
             first.append(i)
             second.append(j)
             k += 2

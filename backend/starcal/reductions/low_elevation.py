@@ -41,14 +41,16 @@ def settings(doc: Document) -> tuple[RefractionModel, ElevationLimits]:
     problems = []
     name = opts.get("refraction_model", DEFAULT_MODEL)
     if name not in MODELS:
-        problems.append(Problem("options.refraction_model",
-                                f"unknown model {name!r}: use {' or '.join(repr(m) for m in MODELS)}"))
+        problems.append(Problem.of("low_elevation.unknown_model_use",
+                                   "options.refraction_model",
+                                   name=name,
+                                   models=' or '.join(repr(m) for m in MODELS)))
         name = DEFAULT_MODEL
 
     def degrees(key: str, default: float) -> float:
         v = opts.get(key, default)
         if isinstance(v, bool) or not isinstance(v, int | float) or not 0.0 <= v <= 90.0:
-            problems.append(Problem(f"options.{key}", "must be a number of degrees from 0 to 90"))
+            problems.append(Problem.of("low_elevation.must_number_degrees", f"options.{key}"))
             return default
         return float(v)
 
@@ -83,10 +85,12 @@ def refused(model, limits, fields: list[str], elevation_obs_rad, meteo) -> list[
         return []
     unc = uncertainty_arcsec(model, elevation_obs_rad, meteo, low)
     return [
-        Problem(f"{fields[k]}.elevation_deg",
-                f"{el_deg[k]:g}° is below {limits.min_elevation_deg:g}°, the minimum elevation: refraction "
-                f"there is uncertain by {u:.1f}\" ({model.describe()['uncertainty']}); sight stars higher, "
-                "exclude this reading, or set options.min_elevation_deg to override")
+        Problem.of("low_elevation.below_minimum_elevation",
+                   f"{fields[k]}.elevation_deg",
+                   el_deg=el_deg[k],
+                   min_elevation_deg=limits.min_elevation_deg,
+                   u=u,
+                   uncertainty=model.describe()['uncertainty'])
         for k, u in zip(np.flatnonzero(low), unc, strict=True)
     ]
 

@@ -20,9 +20,10 @@ def _camera(doc: Document, index: np.ndarray, has: np.ndarray) -> CameraIn:
     """The document's camera block, which readings with a miss distance need."""
     if doc.camera is None:
         first = int(index[np.flatnonzero(has)[0]])
-        raise InputError(f"sightings[{first}] and {int(has.sum()) - 1} others carry a miss distance: give "
-                         "the instrument's camera block (camera.rotation_deg, and "
-                         "camera.plate_scale_arcsec_per_px for pixels)", "camera")
+        raise InputError.of("miss_distance.sightings_others_carry",
+                            "camera",
+                            first=first,
+                            value=int(has.sum()) - 1)
     return doc.camera
 
 
@@ -35,8 +36,8 @@ def _offsets_arcsec(cam: CameraIn, rows: list[SightingIn], index: np.ndarray,
     for k, (i, s) in enumerate(zip(index, rows, strict=True)):
         if s.miss_x_px is not None and s.miss_y_px is not None:  # given together (exchange)
             if cam.plate_scale_arcsec_per_px is None:
-                problems.append(Problem(f"sightings[{i}].miss_x_px", "a miss distance in pixels needs "
-                                        "camera.plate_scale_arcsec_per_px (or give miss_x_arcsec)"))
+                problems.append(Problem.of("miss_distance.miss_distance_pixels",
+                                           f"sightings[{i}].miss_x_px"))
                 continue
             x[k], y[k], unit = (s.miss_x_px * cam.plate_scale_arcsec_per_px,
                                 s.miss_y_px * cam.plate_scale_arcsec_per_px, "px")
@@ -47,10 +48,12 @@ def _offsets_arcsec(cam: CameraIn, rows: list[SightingIn], index: np.ndarray,
         for axis, v in (("x", x[k]), ("y", y[k])):
             fov = getattr(cam, f"field_of_view_{axis}_arcsec")
             if fov is not None and abs(v) > fov / 2:
-                problems.append(Problem(
-                    f"sightings[{i}].miss_{axis}_{unit}",
-                    f"{v:g}″ is beyond the field of view (±{fov / 2:g}″, camera.field_of_view_{axis}_arcsec "
-                    f"{fov:g}″): not an image in this camera; check the offset's unit, or exclude the frame"))
+                problems.append(Problem.of("miss_distance.beyond_field_view",
+                                           f"sightings[{i}].miss_{axis}_{unit}",
+                                           v=v,
+                                           value=fov / 2,
+                                           axis=axis,
+                                           fov=fov))
     if problems:
         raise InputError.collect(problems)
     return x[has], y[has]

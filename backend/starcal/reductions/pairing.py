@@ -48,16 +48,16 @@ def _weight(units: Units, b: int, a: int, s: int) -> float:
 def pair_units(units: Units, pairing: str, bracket_max_s: float, doc_field) -> Pairs:
     """Pairs of (star unit, Polaris unit[s]); ``doc_field(unit)`` names a unit's sighting."""
     if pairing not in PAIRINGS:
-        raise InputError(f"unknown pairing {pairing!r}: use one of {', '.join(PAIRINGS)}",
-                         "options.pairing")
+        raise InputError.of("arc_length.unknown_pairing_use",
+                            "options.pairing",
+                            pairing=pairing,
+                            pairings=', '.join(PAIRINGS))
     n = len(units)
     refs = np.flatnonzero(units.is_ref)
     stars = np.flatnonzero(~units.is_ref)
     if refs.size == 0 or stars.size == 0:
         what = "Polaris" if refs.size == 0 else "star (other than Polaris)"
-        raise InputError(
-            f"no Polaris–star pair: the sightings contain no {what}; the arc method needs "
-            "Polaris and at least one other star read one after the other", "sightings")
+        raise InputError.of("pairing.no_polaris_star", "sightings", what=what)
     by_label: dict[str, list[int]] = {}
     for r in refs:
         if units.pair_label[r] is not None:
@@ -81,18 +81,17 @@ def pair_units(units: Units, pairing: str, bracket_max_s: float, doc_field) -> P
         if label is not None and pairing in ("auto", "explicit"):
             mates = by_label.get(label, [])
             if not mates or len(mates) > 2:
-                problems.append(Problem(
-                    f"{doc_field(s)}.pair",
-                    f"pair label {label!r} matches {len(mates)} Polaris sightings: give the label "
-                    "to one Polaris sighting (or to the two that bracket the star)"))
+                problems.append(Problem.of("pairing.pair_label_matches",
+                                           f"{doc_field(s)}.pair",
+                                           label=label,
+                                           n_mates=len(mates)))
                 continue
             b, a = mates[0], mates[-1]
             out_s.append(s), out_b.append(b), out_a.append(a)
             out_k.append("explicit" if a == b else "explicit_bracketed")
             continue
         if pairing == "explicit":
-            problems.append(Problem(f"{doc_field(s)}.pair",
-                                    "pairing 'explicit' needs a pair label on every star sighting"))
+            problems.append(Problem.of("pairing.pairing_explicit_needs", f"{doc_field(s)}.pair"))
             continue
         b, a = int(prev_ref[s]), int(next_ref[s])
         span = units.t_s[a] - units.t_s[b] if a >= 0 and b >= 0 else np.inf

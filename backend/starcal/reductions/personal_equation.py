@@ -22,21 +22,19 @@ from ..standards.months import months_between
 def _epoch(report: dict, field: str) -> datetime:
     value = report.get("epoch_utc") or report.get("last_utc")
     if not isinstance(value, str):
-        raise InputError("the report has no epoch_utc: give an equal-altitude report made by starcal", field)
+        raise InputError.of("personal_equation.report_no_epoch", field)
     try:
         return datetime.fromisoformat(value.replace("Z", "+00:00"))
     except ValueError:
-        raise InputError(f"epoch_utc {value!r} is not an ISO 8601 instant", field) from None
+        raise InputError.of("personal_equation.epoch_utc_not", field, value=value) from None
 
 
 def _calibration(report: dict, field: str) -> dict:
     if not isinstance(report, dict) or report.get("method") != "equal_altitude":
-        raise InputError("not an equal-altitude report (method must be 'equal_altitude')", field)
+        raise InputError.of("personal_equation.not_equal_altitude", field)
     pe = report.get("personal_equation_s")
     if not isinstance(pe, int | float) or isinstance(pe, bool):
-        raise InputError(
-            "the report has no personal_equation_s: reduce the base-point observations with "
-            "known_longitude_deg set", field)
+        raise InputError.of("personal_equation.report_no_personal", field)
     sigma = report.get("sigma_personal_equation_s", report.get("sigma_longitude_s"))
     return {
         "personal_equation_s": float(pe),
@@ -68,9 +66,10 @@ def combine(
     a = _calibration(pre, "PRE")
     b = _calibration(post, "POST")
     if b["_epoch"] < a["_epoch"]:
-        raise InputError(
-            f"POST ({b['epoch_utc']}) is older than PRE ({a['epoch_utc']}): give the "
-            "pre-campaign calibration first", "POST")
+        raise InputError.of("personal_equation.post_older_than",
+                            "POST",
+                            epoch_utc=b['epoch_utc'],
+                            epoch_utc_2=a['epoch_utc'])
     warnings: list[str] = []
     mean = (a["personal_equation_s"] + b["personal_equation_s"]) / 2.0
     change = b["personal_equation_s"] - a["personal_equation_s"]

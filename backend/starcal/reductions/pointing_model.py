@@ -54,8 +54,8 @@ TERMS: dict[str, str] = {
 }
 BASIC_TERMS: tuple[str, ...] = ("IA", "IE", "CA", "NPAE", "AN", "AW")
 #: pairs of terms with the same function: fitting both is singular by construction
-IDENTICAL = {frozenset(("TF", "HECE")): "TF and HECE are the same function of elevation (ΔE ∝ cos E, "
-             "opposite signs): fit one of them"}
+#: term pairs no fit separates: {pair: message code}
+IDENTICAL = {frozenset(("TF", "HECE")): "pointing_model.tf_hece"}
 CONVENTION = {
     "terms": "TPOINT (Wallace): ideal = raw + Δ (Δ corrects the reading), azimuth A in TPOINT's "
              "south = 0°, east = 90° convention in the formulas; arcsec",
@@ -73,14 +73,14 @@ def check_terms(terms: Iterable[str]) -> tuple[str, ...]:
         if not name:
             continue
         if name not in TERMS:
-            raise InputError(f"unknown term {t!r}; StarCal fits {', '.join(TERMS)}", "terms")
+            raise InputError.of("pointing_model.unknown_term_starcal", "terms", t=t, terms=', '.join(TERMS))
         if name not in names:
             names.append(name)
     if not names:
-        raise InputError(f"no terms to fit; choose among {', '.join(TERMS)}", "terms")
+        raise InputError.of("pointing_model.no_terms_fit", "terms", terms=', '.join(TERMS))
     for pair, why in IDENTICAL.items():
         if pair <= set(names):
-            raise InputError(why, "terms")
+            raise InputError.of(why, "terms")
     return tuple(names)
 
 
@@ -111,7 +111,10 @@ def term_offsets(name: str, azimuth_rad, elevation_rad) -> tuple[np.ndarray, np.
     elif name == "HECE":
         da_tp, de = zero, np.cos(e) + zero
     else:
-        raise InputError(f"unknown term {name!r}; StarCal fits {', '.join(TERMS)}", "terms")
+        raise InputError.of("pointing_model.unknown_term_starcal_2",
+                            "terms",
+                            name=name,
+                            terms=', '.join(TERMS))
     return -da_tp, de
 
 
@@ -178,8 +181,7 @@ class PointingData:
             self.observed_azimuth_rad, self.observed_elevation_rad, self.raw_azimuth_rad,
             self.raw_elevation_rad)]
         if len({a.shape for a in arrs}) != 1 or arrs[0].ndim != 1:
-            raise InputError("observed and raw azimuth/elevation arrays must have one equal length",
-                             "points")
+            raise InputError.of("pointing_model.observed_raw_azimuth", "points")
         (self.observed_azimuth_rad, self.observed_elevation_rad, self.raw_azimuth_rad,
          self.raw_elevation_rad) = arrs
         if not self.labels:
@@ -376,25 +378,28 @@ def fit(
     for given, v in (fixed or {}).items():
         (key,) = check_terms([given])
         if key in names:
-            raise InputError(f"{key} is both fitted and fixed: list it in one place only", f"fixed.{given}")
+            raise InputError.of("pointing_model.both_fitted_fixed", f"fixed.{given}", key=key)
         if isinstance(v, bool) or not isinstance(v, int | float) or not np.isfinite(v):
-            raise InputError("a fixed term needs a finite value in arcseconds", f"fixed.{given}")
+            raise InputError.of("pointing_model.fixed_term_needs", f"fixed.{given}")
         held[key] = float(v)
     if held:
         check_terms([*names, *held])  # TF with HECE is singular even when one of them is fixed
     m = len(names)
     if not clip_sigma > 0:
-        raise InputError("clip_sigma must be positive (e.g. 3)", "clip_sigma")
+        raise InputError.of("pointing_model.clip_sigma_must", "clip_sigma")
     if not 0 < correlation_limit < 1:
-        raise InputError("correlation_limit must be between 0 and 1 (e.g. 0.95)", "correlation_limit")
+        raise InputError.of("pointing_model.correlation_limit_must", "correlation_limit")
     reasons: dict[int, str] = {}
     items = excluded.items() if isinstance(excluded, Mapping) else ((i, "excluded by the user")
                                                                     for i in excluded)
     for i, why in items:
         k = int(i)
         if not 0 <= k < data.n:
-            raise InputError(f"point {k} does not exist: there are {data.n} points (0..{data.n - 1})",
-                             "excluded")
+            raise InputError.of("pointing_model.point_does_not",
+                                "excluded",
+                                k=k,
+                                n=data.n,
+                                value=data.n - 1)
         reasons[k] = str(why)
     exclusions = [Exclusion(k, r) for k, r in sorted(reasons.items())]
     mask = np.ones(data.n, dtype=bool)
@@ -404,10 +409,11 @@ def fit(
         used = np.flatnonzero(mask)
         dof = 2 * used.size - m
         if dof < 1:
-            raise InputError(
-                f"{used.size} points give {2 * used.size} equations: too few for {m} terms; "
-                "need at least one more equation than terms (restore points or fit fewer terms)",
-                "points")
+            raise InputError.of("pointing_model.points_give_equations",
+                                "points",
+                                size=used.size,
+                                value=2 * used.size,
+                                m=m)
         x, cov_unit, bad, groups, rank, rs, re = _fit_once(data, names, used, held)
         rss = float(np.sum(rs[used] ** 2 + re[used] ** 2))
         sigma = float(np.sqrt(rss / max(2 * used.size - rank, 1)))
@@ -452,7 +458,7 @@ def refit(previous: PointingFit, terms: Iterable[str] | None = None, *, exclude:
     kept = {x.index: x.reason for x in previous.excluded}
     for i in restore:
         if int(i) not in kept:
-            raise InputError(f"point {int(i)} is not excluded: nothing to restore", "restore")
+            raise InputError.of("pointing_model.point_not_excluded", "restore", i=int(i))
         kept.pop(int(i))
     for i in exclude:
         kept.setdefault(int(i), "excluded by the user")

@@ -66,8 +66,7 @@ def points_from_time_angle(doc: Document, ctx: ReductionContext) -> tuple[pm.Poi
     from . import time_angle
 
     if doc.method != "time_angle":
-        raise InputError(f"a pointing model is fitted to a time-angle session (exact UTC and a surveyed "
-                         f"site); this document's method is {doc.method!r}", "method")
+        raise InputError.of("pointing_session.pointing_model_fitted", "method", method=doc.method)
     ta = time_angle.reduce(doc, ctx)
     rows = ta["sightings"]
     az = np.radians([r["computed_azimuth_deg"] for r in rows])
@@ -113,19 +112,17 @@ def fit_document(
 def check_model(model: Any, field: str = "pointing_model") -> dict[str, float]:
     """A stored model {term: arcsec} validated (InputError naming ``field``)."""
     if not isinstance(model, Mapping) or not model:
-        raise InputError("give the model as {term: value_arcsec}, e.g. {\"IA\": 1209.2, \"IE\": -12.5}",
-                         field)
+        raise InputError.of("pointing_session.give_model_term", field)
     out: dict[str, float] = {}
     for name, value in model.items():
         try:
             (key,) = pm.check_terms([name])
         except InputError as exc:
-            raise InputError(exc.problems[0].message, f"{field}.{name}") from None
+            raise InputError([exc.problems[0].at(f"{field}.{name}")]) from None
         if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
-            raise InputError("must be a finite number of arcseconds", f"{field}.{name}")
+            raise InputError.of("pointing_session.must_finite_number", f"{field}.{name}")
         if abs(value) > 3 * 3600:
-            raise InputError(f"{value:g}″ is over 3°: not a pointing-model term (values are arcseconds)",
-                             f"{field}.{name}")
+            raise InputError.of("pointing_session.over_3_not", f"{field}.{name}", value=value)
         out[key] = float(value)
     return out
 
@@ -137,19 +134,18 @@ def check_errors(errors: Any, field: str = "errors",
     if errors is None:
         return None
     if not isinstance(errors, Mapping):
-        raise InputError("give the errors as {term: sigma_arcsec or null}", field)
+        raise InputError.of("pointing_session.give_errors_term", field)
     out: dict[str, float | None] = {}
     for name, sigma in errors.items():
         try:
             (term,) = pm.check_terms([name])
         except InputError as exc:
-            raise InputError(exc.problems[0].message, f"{field}.{name}") from None
+            raise InputError([exc.problems[0].at(f"{field}.{name}")]) from None
         if terms is not None and term not in terms:
-            raise InputError(f"{term} has an error but no value in the model's terms", f"{field}.{name}")
+            raise InputError.of("pointing_session.error_but_no", f"{field}.{name}", term=term)
         if sigma is not None and (isinstance(sigma, bool) or not isinstance(sigma, int | float)
                                   or not np.isfinite(sigma) or sigma < 0):
-            raise InputError("must be a finite, non-negative number of arcseconds (or null)",
-                             f"{field}.{name}")
+            raise InputError.of("pointing_session.must_finite_non", f"{field}.{name}")
         out[term] = None if sigma is None else float(sigma)
     return out
 

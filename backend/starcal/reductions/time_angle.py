@@ -45,13 +45,9 @@ def _stats(daz: np.ndarray, de: np.ndarray) -> dict:
 
 def _site(doc: Document) -> tuple[Site, SiteCoordinates, SiteIn]:
     if doc.site is None:
-        raise InputError("the time-angle method needs the station's surveyed coordinates: give "
-                         "site.latitude_deg, site.longitude_deg and site.height_m (or use the arc-length "
-                         "method, which needs no site)", "site")
+        raise InputError.of("time_angle.time_angle_method", "site")
     if doc.site.approximate:
-        raise InputError("the site is marked approximate: the time-angle method needs surveyed "
-                         "coordinates (an error of 0.5° is 1800\" in the residuals); give them with "
-                         "approximate=false, or use the arc-length method", "site.approximate")
+        raise InputError.of("time_angle.site_marked_approximate", "site.approximate")
     s = doc.site
     coords = site_coordinates(s)
     lat, lon = coords.astronomical(s.latitude_deg, s.longitude_deg)

@@ -31,6 +31,7 @@ from datetime import date
 import numpy as np
 
 from ..errors import InputError, Problem
+from ..messages import message_of
 
 #: azimuth conventions: name -> (description, function file_deg -> north-based deg)
 CONVENTIONS = {
@@ -56,8 +57,10 @@ def to_north_based_deg(azimuth_deg: np.ndarray, convention: str) -> np.ndarray:
     elif convention == "north0_east90":
         out = a
     else:
-        raise InputError(f"unknown azimuth convention {convention!r}; use one of "
-                         f"{', '.join(CONVENTIONS)}", "azimuth_convention")
+        raise InputError.of("tpoint_file.unknown_azimuth_convention_2",
+                            "azimuth_convention",
+                            convention=convention,
+                            conventions=', '.join(CONVENTIONS))
     return np.mod(out, 360.0)
 
 
@@ -153,20 +156,17 @@ def _run_parameters(lineno: int, text: str, problems: list[Problem]) -> dict | N
     vals = _floats(tokens)
     where = f"line {lineno}"
     if vals is None or len(vals) < 6:
-        problems.append(Problem(where, "run-parameters line expected: latitude (±d m s), UTC date "
-                                "(y m d), then temperature °C, pressure hPa, height m, relative "
-                                f"humidity 0..1; found {text!r}"))
+        problems.append(Problem.of("tpoint_file.run_parameters_line", where, text=text))
         return None
     if len(vals) > 12:
-        problems.append(Problem(where, f"run-parameters line has {len(vals)} numbers; at most 12 "
-                                "(latitude d m s, date y m d, T, P, height, RH, wavelength, lapse rate)"))
+        problems.append(Problem.of("tpoint_file.run_parameters_line_2", where, n_vals=len(vals)))
         return None
     d, m, s = vals[0:3]
     sign = -1.0 if tokens[0].lstrip().startswith("-") else 1.0
     lat = sign * (abs(d) + m / 60.0 + s / 3600.0)
     bad = []
     if not (0 <= m < 60 and 0 <= s < 60) or abs(lat) > 90:
-        bad.append(f"latitude {tokens[0]} {tokens[1]} {tokens[2]} is not a latitude (±d m s, |φ| ≤ 90°)")
+        bad.append(message_of("tpoint_file.latitude", latitude=" ".join(tokens[0:3])))
     y, mo, dd = vals[3:6]
     try:
         day = date(int(y), int(mo), int(dd))
@@ -174,21 +174,21 @@ def _run_parameters(lineno: int, text: str, problems: list[Problem]) -> dict | N
             raise ValueError
     except ValueError:
         day = None
-        bad.append(f"date {tokens[3]} {tokens[4]} {tokens[5]} is not a calendar date (year month day)")
+        bad.append(message_of("tpoint_file.date", date=" ".join(tokens[3:6])))
     extra = vals[6:] + [None] * (6 - len(vals[6:]))
     t, p, h, rh, wl, _lapse = extra
     if t is not None and not -80 <= t <= 60:
-        bad.append(f"temperature {t:g} °C is out of range (-80..60)")
+        bad.append(message_of("tpoint_file.temperature", t=t))
     if p is not None and not 0 <= p <= 1200:
-        bad.append(f"pressure {p:g} hPa is out of range (0..1200)")
+        bad.append(message_of("tpoint_file.pressure", p=p))
     if h is not None and not -500 <= h <= 9000:
-        bad.append(f"height {h:g} m is out of range (-500..9000)")
+        bad.append(message_of("tpoint_file.height", h=h))
     if rh is not None and not 0 <= rh <= 1:
-        bad.append(f"relative humidity {rh:g} must be a fraction 0..1")
+        bad.append(message_of("tpoint_file.humidity", rh=rh))
     if wl is not None and not 0.3 <= wl <= 30000:
-        bad.append(f"wavelength {wl:g} µm is out of range")
+        bad.append(message_of("tpoint_file.wavelength", wl=wl))
     if bad:
-        problems.extend(Problem(where, f"run parameters: {b}") for b in bad)
+        problems.extend(Problem.of("tpoint_file.run_parameters", where, problem=b) for b in bad)
         return None
     return {"latitude_deg": lat, "date": day, "temperature_c": t, "pressure_hpa": p, "height_m": h,
             "relative_humidity": rh, "wavelength_um": wl}
@@ -201,8 +201,10 @@ def read_tpoint(text: str, azimuth_convention: str | None = None) -> TpointRun:
     by default the convention a comment states is used, else TPOINT's own.
     """
     if azimuth_convention is not None and azimuth_convention not in CONVENTIONS:
-        raise InputError(f"unknown azimuth convention {azimuth_convention!r}; use one of "
-                         f"{', '.join(CONVENTIONS)}", "azimuth_convention")
+        raise InputError.of("tpoint_file.unknown_azimuth_convention",
+                            "azimuth_convention",
+                            azimuth_convention=azimuth_convention,
+                            conventions=', '.join(CONVENTIONS))
     problems: list[Problem] = []
     comments: list[tuple[int, str]] = []
     caption: str | None = None
@@ -225,8 +227,7 @@ def read_tpoint(text: str, azimuth_convention: str | None = None) -> TpointRun:
                 continue
         if body.startswith(":"):
             if params_seen:
-                problems.append(Problem(f"line {lineno}", f"option {body!r} after the run-parameters "
-                                        "line: options go between the caption and the run parameters"))
+                problems.append(Problem.of("tpoint_file.option_after_run", f"line {lineno}", body=body))
             options.append(body[1:].strip().upper())
             continue
         if body.upper() == "END":
@@ -240,53 +241,49 @@ def read_tpoint(text: str, azimuth_convention: str | None = None) -> TpointRun:
         vals = _floats(tokens)
         if vals is None or len(vals) not in (4, 6, 12, 14):
             what = "a non-number" if vals is None else f"{len(vals)} numbers"
-            problems.append(Problem(
-                f"line {lineno}",
-                f"expected 4 numbers (observed azimuth, observed elevation, raw azimuth, raw "
-                f"elevation, degrees; or 12 as d m s), optionally followed by the sidereal time (h m); "
-                f"found {what}: {body!r}"))
+            problems.append(Problem.of("tpoint_file.expected_4_numbers",
+                                       f"line {lineno}",
+                                       what=what,
+                                       body=body))
             continue
         if len(vals) >= 12:  # sexagesimal: d m s per angle, the sign on the degrees
             sexa = [x for k in range(4) if (x := _dms(tokens[3 * k], vals[3 * k:3 * k + 3])) is not None]
             if len(sexa) < 4:
-                problems.append(Problem(f"line {lineno}", "minutes and seconds must be 0 ≤ m, s < 60 "
-                                        f"in d m s angles: {body!r}"))
+                problems.append(Problem.of("tpoint_file.minutes_seconds_must", f"line {lineno}", body=body))
                 continue
             az, el, raz, rel = sexa
         else:
             az, el, raz, rel = vals[:4]
         if len(vals) in (6, 14):
             ignored_lst += 1
-        bad = [f"{name} {v:g}° is not an elevation (-90..90)"
-               for name, v in (("observed elevation", el), ("raw elevation", rel)) if not -90 <= v <= 90]
-        bad += [f"{name} {v:g}° is out of range (-360..720)"
-                for name, v in (("observed azimuth", az), ("raw azimuth", raz)) if not -360 <= v <= 720]
+        bad = [message_of(code, value=v)
+               for code, v in (("tpoint_file.observed_elevation", el), ("tpoint_file.raw_elevation", rel))
+               if not -90 <= v <= 90]
+        bad += [message_of(code, value=v)
+                for code, v in (("tpoint_file.observed_azimuth", az), ("tpoint_file.raw_azimuth", raz))
+                if not -360 <= v <= 720]
         if bad:
-            problems.append(Problem(f"line {lineno}", "; ".join(bad)))
+            problems.append(Problem.of("tpoint_file.record_values", f"line {lineno}", problems=bad))
             continue
         rows.append((lineno, az, el, raz, rel))
     if caption is None:
-        problems.append(Problem("line 1", "empty file: a TPOINT file starts with a caption line, then "
-                                "': ALTAZ', the run-parameters line and one record per star"))
+        problems.append(Problem.of("tpoint_file.empty_file_tpoint", "line 1"))
     elif not params_seen:
-        problems.append(Problem(f"line {len(lines)}", "no run-parameters line (latitude d m s, date "
-                                "y m d, temperature, pressure, height, humidity) and no records"))
+        problems.append(Problem.of("tpoint_file.no_run_parameters", f"line {len(lines)}"))
     kinds = {o.split()[0] for o in options if o}
     if caption is not None and "ALTAZ" not in kinds:
         where = next((f"line {n}" for n, r in enumerate(lines, 1) if _strip_comment(r).startswith(":")),
                      "line 2")
-        problems.append(Problem(where, "no ': ALTAZ' option: TPOINT reads such a file as equatorial "
-                                "(HA/Dec), which StarCal does not fit; add ': ALTAZ' after the caption "
-                                "if the records are azimuth/elevation"))
+        problems.append(Problem.of("tpoint_file.no_altaz_option", where))
     if caption is not None and "ALTAZ" not in kinds:
         raise InputError.collect(problems[-1:])  # not an ALTAZ TPOINT file: its lines mean nothing here
     if not problems and not rows:
-        problems.append(Problem(f"line {len(lines)}", "no observation records after the run parameters"))
+        problems.append(Problem.of("tpoint_file.no_observation_records", f"line {len(lines)}"))
     if len(problems) > MAX_PROBLEMS:
         rest = problems[MAX_PROBLEMS:]
-        problems = problems[:MAX_PROBLEMS] + [Problem(
-            f"{rest[0].field}..{(rest[-1].field or '').removeprefix('line ')}",
-            f"{len(rest)} more unreadable lines, not listed: is this a TPOINT ALTAZ file?")]
+        lines_cut = f"{rest[0].field}..{(rest[-1].field or '').removeprefix('line ')}"
+        problems = problems[:MAX_PROBLEMS] + [Problem.of("tpoint_file.more_unreadable_lines", lines_cut,
+                                                         n_rest=len(rest))]
     if problems:
         raise InputError.collect(problems)
     assert params is not None  # no run-parameters line, or a bad one, is a problem above

@@ -10,7 +10,7 @@ from typing import Any, Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 from pydantic_core import PydanticCustomError
 
-from .. import methods
+from .. import messages, methods
 
 Role = Literal["observer", "supervisor", "admin"]
 Method = Literal[methods.names()]  # the registry's (:mod:`starcal.methods`)
@@ -49,9 +49,9 @@ def _encodes(text: str) -> bool:
 
 
 def text_problem(value: Any, path: str = "") -> tuple[str, str] | None:
-    """(field, message) for the first string holding NUL or a lone surrogate, or the first
-    non-finite number (no database or JSON answer holds those), walking dicts and lists;
-    None when everything is storable."""
+    """(field, code of :mod:`starcal.messages`) for the first string holding NUL or a
+    lone surrogate, or the first non-finite number (no database or JSON answer holds those),
+    walking dicts and lists; None when everything is storable."""
     if _storable(value):
         return None
     return _first_problem(value, path)
@@ -60,14 +60,14 @@ def text_problem(value: Any, path: str = "") -> tuple[str, str] | None:
 def _first_problem(value: Any, path: str) -> tuple[str, str] | None:
     """The walk of :func:`text_problem` that names the field (only run when there is one)."""
     if isinstance(value, float) and not math.isfinite(value):
-        return path, "must be a finite number (NaN and Infinity are not accepted)"
+        return path, "request.finite_number"
     if isinstance(value, str):
         if "\x00" in value:
-            return path, "text must not contain NUL characters"
+            return path, "text.nul"
         try:
             value.encode("utf-8")
         except UnicodeEncodeError:
-            return path, "text must be valid Unicode (a lone surrogate was sent)"
+            return path, "text.surrogate"
         return None
     if isinstance(value, dict):
         for k, v in value.items():
@@ -94,7 +94,8 @@ class Strict(BaseModel):
     def _storable_text(cls, data: Any) -> Any:
         found = text_problem(data)
         if found:  # the error handler names ctx["field"] (inside this model) as the field
-            raise PydanticCustomError("storable", "{message}", {"field": found[0], "message": found[1]})
+            raise PydanticCustomError("storable", messages.MESSAGES[found[1]], {"field": found[0],
+                                                                                "code": found[1]})
         return data
 
 
@@ -104,7 +105,7 @@ class Out(BaseModel):
 
 def _aware(value: datetime | None) -> datetime | None:
     if value is not None and value.tzinfo is None:
-        raise ValueError("give the time zone: UTC instants end in 'Z' or '+00:00'")
+        raise messages.pydantic_error("request.timezone")
     return value
 
 

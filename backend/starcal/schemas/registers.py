@@ -9,6 +9,7 @@ from typing import Annotated, Any, Literal
 from pydantic import ConfigDict, Field, field_validator, model_validator
 
 from ..exchange import CalendarDate, CameraIn
+from ..messages import pydantic_error
 from ..ranges import HEIGHT_M_RANGE, LATITUDE_DEG_RANGE, LONGITUDE_DEG_RANGE, MAX_ID
 from .common import InstrumentKind, Name, Out, Strict
 
@@ -48,7 +49,7 @@ class InstrumentLimits(Strict):
         for name in names:
             if name.lower() == v.lower():
                 return name
-        raise ValueError(f"unknown rule set {v!r}; known: {', '.join(names)}")
+        raise pydantic_error("checker.unknown_rule_set", name=v, known=", ".join(names))
 
 
 class InstrumentIn(InstrumentLimits):
@@ -260,8 +261,7 @@ class EopUploadIn(Strict):
     @classmethod
     def _plain_name(cls, value: str) -> str:
         if not _PLAIN_FILE_NAME.fullmatch(value):
-            raise ValueError("give a plain file name such as finals2000A.data (letters, digits, "
-                             "'.', '_', '-'; no path, not starting with '.')")
+            raise pydantic_error("eop.plain_file_name")
         return value
 
 

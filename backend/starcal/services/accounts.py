@@ -21,7 +21,7 @@ def me(db: Session, who: Any) -> m.User:
 def sign_out(db: Session, who: Any) -> None:
     """End every bearer token of the caller's account (on every device)."""
     if who.via_key:
-        raise forbidden("a station key does not sign out: a supervisor revokes it")
+        raise forbidden("accounts.station_key_does")
     accounts.sign_out(db, who, users.get_user(db, who.user_id))
     commit(db)
 
@@ -29,12 +29,12 @@ def sign_out(db: Session, who: Any) -> None:
 def change_password(db: Session, who: Any, current: str, new: str) -> None:
     """Change the caller's own password (the current one is required); every earlier token ends."""
     if who.via_key:
-        raise forbidden("station keys cannot change passwords")
+        raise forbidden("accounts.station_keys_cannot")
     user = users.get_user(db, who.user_id)
     if not verify_password(user.password_hash, current):
-        raise ApiError(422, "the current password is wrong", "current_password")
+        raise ApiError.of(422, "accounts.current_password_wrong", "current_password")
     if new == current:
-        raise ApiError(422, "choose a password different from the current one", "new_password")
+        raise ApiError.of(422, "accounts.choose_password_different", "new_password")
     accounts.update_user(db, who, user, {"password": new})
     commit(db)
 
@@ -45,9 +45,9 @@ def list_users(db: Session) -> Sequence[m.User]:
 
 def create_user(db: Session, who: Any, username: str, password: str, role: str, full_name: str) -> m.User:
     if who.via_key:
-        raise forbidden("station keys cannot manage accounts")
+        raise forbidden("accounts.station_keys_cannot_2")
     if users.get_user_by_name(db, username) is not None:
-        raise conflict(f"user {username!r} exists", "username")
+        raise conflict("accounts.user_exists", "username", username=username)
     user = users.create_user(db, who, username, password, role, full_name)
     commit(db)
     return user
@@ -55,14 +55,14 @@ def create_user(db: Session, who: Any, username: str, password: str, role: str, 
 
 def patch_user(db: Session, who: Any, user_id: int, changes: dict[str, Any]) -> m.User:
     if who.via_key:
-        raise forbidden("station keys cannot manage accounts")
+        raise forbidden("accounts.station_keys_cannot_2")
     user = users.get_user(db, user_id)
     if user is None:
         raise not_found("user", user_id)
     try:
         accounts.update_user(db, who, user, changes)
     except accounts.LastAdminError as exc:
-        raise ApiError(409, exc.problems[0].message, exc.problems[0].field) from None
+        raise ApiError(409, exc.problems) from None
     commit(db)
     return user
 
@@ -75,13 +75,12 @@ def list_keys(db: Session, who: Any) -> Sequence[m.ApiKey]:
 def create_key(db: Session, who: Any, user_id: int | None, name: str, scope: str) -> tuple[m.ApiKey, str]:
     """A station key acting as ``user_id`` (default: the caller); (row, the key shown once)."""
     if who.via_key:
-        raise forbidden("station keys cannot create keys")
+        raise forbidden("accounts.station_keys_cannot_3")
     user = users.get_user(db, user_id or who.user_id)
     if user is None:
         raise not_found("user", user_id, "user_id")
     if user.id != who.user_id and not who.at_least("admin"):
-        raise forbidden("only an admin may create a key for another account; create it for "
-                        "yourself (leave out user_id) or ask an admin")
+        raise forbidden("accounts.only_admin_may")
     row, key = users.create_api_key(db, who, user, name, scope)
     commit(db)
     return row, key
@@ -93,7 +92,7 @@ def revoke_key(db: Session, who: Any, key_id: int) -> m.ApiKey:
     if row is None:
         raise not_found("station key", key_id)
     if not who.at_least("admin") and row.created_by_id != who.user_id:
-        raise forbidden("only the supervisor who created a key (or an admin) may revoke it")
+        raise forbidden("accounts.only_supervisor_who")
     users.revoke_api_key(db, who, row)
     commit(db)
     return row

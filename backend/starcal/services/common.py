@@ -40,7 +40,7 @@ def check_references(db: Session, values: dict[str, Any]) -> None:
     for key, (model, what) in REFERENCES.items():
         ident = values.get(key)
         if ident is not None and get_row(db, model, ident) is None:
-            raise ApiError(422, f"no {what} with id {ident}", key)
+            raise ApiError.of(422, "record.not_found", key, what=what, id=ident)
 
 
 def jsonable(obj: Any) -> Any:

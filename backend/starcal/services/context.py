@@ -83,15 +83,15 @@ def run_reduction(doc: Any, ctx: ReductionContext) -> dict:
     report equals ``starcal reduce``'s)."""
     spec = methods.get(doc.method)
     if spec is None:
-        raise InputError(f"unknown method {doc.method!r}", "method")
+        raise InputError.of("reductions.unknown_method", "method", method=doc.method)
     try:
         report = _with_upload(spec.reduce(doc, ctx), ctx)
     except InputError:
         raise
     except Exception as exc:  # a reduction that cannot proceed on this input is the input's problem
         log.exception("reduction failed")
-        raise ApiError(422, f"the reduction could not be computed from this input "
-                            f"({type(exc).__name__}: {exc})", "sightings") from None
+        raise ApiError.of(422, "context.reduction_could_not", "sightings", name=type(exc).__name__,
+                          exc=exc) from None
     return reports.validated(jsonable(report))
 
 

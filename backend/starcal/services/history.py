@@ -499,7 +499,7 @@ def session_verdicts(db: Session, session_id: int, now: datetime | None, min_ref
     against the other approved sessions (the session itself never among them)."""
     s = get_session(db, session_id)
     if s is None:
-        raise ApiError(404, f"no session {session_id}", "session_id")
+        raise ApiError.of(404, "history.no_session", "session_id", session_id=session_id)
     flt = Filters(instrument_id=[s.instrument_id] if s.instrument_id else None, method=[s.method],
                   status=list(SESSION_STATUSES), min_reference=min_reference)
     same = [r for r in load_rows(db, flt) if r.instrument_id == s.instrument_id]

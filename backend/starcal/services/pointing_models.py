@@ -23,15 +23,18 @@ def resolve(db: Session, ident: Any, field: str, instrument_id: int | None = Non
     """The stored model ``ident`` (422 naming ``field`` when unknown, or when it belongs to an
     instrument other than ``instrument_id``; None: any instrument)."""
     if isinstance(ident, bool) or not isinstance(ident, int) or not 1 <= ident <= MAX_ID:
-        raise ApiError(422, "give the id of a stored pointing model (a positive integer; "
-                            "GET /api/v1/instruments/{id}/pointing-models lists them)", field)
+        raise ApiError.of(422, "pointing_models.give_id_stored", field)
     row = get_pointing_model(db, ident)
     if row is None:
-        raise ApiError(422, f"no pointing model with id {ident}", field)
+        raise ApiError.of(422, "pointing_models.no_pointing_model", field, ident=ident)
     if instrument_id is not None and row.instrument_id != instrument_id:
-        raise ApiError(422, f"pointing model {ident} ({row.name!r}) belongs to instrument "
-                            f"{row.instrument_id}, not to this session's instrument {instrument_id}: "
-                            "use a model fitted for this instrument", field)
+        raise ApiError.of(422,
+                          "pointing_models.pointing_model_belongs",
+                          field,
+                          ident=ident,
+                          name=row.name,
+                          instrument_id=row.instrument_id,
+                          instrument_id_2=instrument_id)
     return row
 
 
@@ -51,16 +54,14 @@ def apply_to_options(db: Session, session: m.ObservationSession, given: dict[str
     """
     field = f"options.{OPTION}"
     if given.get(OPTION) is not None and given.get("pointing_model") is not None:
-        raise ApiError(422, "give pointing_model_id (a stored model) or pointing_model "
-                            "({term: arcsec}), not both", field)
+        raise ApiError.of(422, "pointing_models.give_pointing_model", field)
     if given.get("pointing_model") is not None and OPTION not in given:
         merged.pop(OPTION, None)
     if merged.get(OPTION) is None:
         merged.pop(OPTION, None)
         return None
     if session.method != "arc_length":
-        raise ApiError(422, f"a stored pointing model is applied in arc-length reductions; this "
-                            f"session's method is {session.method!r}", field)
+        raise ApiError.of(422, "pointing_models.stored_pointing_model", field, method=session.method)
     row = resolve(db, merged[OPTION], field, session.instrument_id)
     merged["pointing_model"] = dict(row.terms)
     return row
@@ -77,11 +78,9 @@ def apply_to_document(db: Session, data: Any) -> m.PointingModel | None:
         return None
     field = f"options.{OPTION}"
     if options.get("pointing_model") is not None:
-        raise ApiError(422, "give pointing_model_id (a stored model) or pointing_model "
-                            "({term: arcsec}), not both", field)
+        raise ApiError.of(422, "pointing_models.give_pointing_model", field)
     if data.get("method") != "arc_length":
-        raise ApiError(422, f"a stored pointing model is applied in arc-length reductions; this "
-                            f"document's method is {data.get('method')!r}", field)
+        raise ApiError.of(422, "pointing_models.stored_pointing_model_2", field, value=data.get('method'))
     row = resolve(db, options.pop(OPTION), field)
     options["pointing_model"] = dict(row.terms)
     return row

@@ -17,14 +17,13 @@ from ..db import catalogs, registers
 from ..db import models as m
 from ..db import sessions as session_store
 from ..db.base import utcnow
-from ..errors import InputError, Problem
+from ..errors import InputError
 from ..registry_names import registry_name
 from ..schemas import INSTRUMENT_LIMIT_FIELDS, CampaignOut, both_or_neither_deflection, text_problem
 from .common import check_references, commit, get_or_404
 from .errors import ApiError, conflict
 
-_ONE_COMPONENT = ("give both components of the deflection of the vertical (deflection_xi_arcsec and "
-                  "deflection_eta_arcsec) for geodetic coordinates, or neither for astronomical ones")
+_ONE_COMPONENT = "registers.deflection_both"
 
 
 def unique_name(db: Session, model: type, name: str | None, what: str,
@@ -34,11 +33,10 @@ def unique_name(db: Session, model: type, name: str | None, what: str,
         return None
     name = registry_name(name)
     if not name:
-        raise ApiError(422, f"give the {what} a name that is not only white space", "name")
+        raise ApiError.of(422, "registers.give_name_that", "name", what=what)
     for other_id, other in registers.names_with_ids(db, model):
         if other_id != own_id and registry_name(other) == name:
-            raise conflict(f"a {what} named {other!r} exists (names are compared after Unicode "
-                           "NFKC normalisation)", "name")
+            raise conflict("registers.named_exists_names", "name", what=what, other=other)
     return name
 
 
@@ -70,7 +68,7 @@ def patch_site(db: Session, who: Any, site_id: int, values: dict[str, Any]) -> m
 
 def _check_site(db: Session, site_id: int | None) -> None:
     if site_id is not None and registers.get_row(db, m.Site, site_id) is None:
-        raise ApiError(422, f"no site with id {site_id}", "site_id")
+        raise ApiError.of(422, "registers.no_site_id", "site_id", site_id=site_id)
 
 
 def create_base_point(db: Session, who: Any, values: dict[str, Any]) -> m.BasePoint:
@@ -78,7 +76,7 @@ def create_base_point(db: Session, who: Any, values: dict[str, Any]) -> m.BasePo
     _check_site(db, values.get("site_id"))
     one = both_or_neither_deflection(values.get("deflection_xi_arcsec"), values.get("deflection_eta_arcsec"))
     if one:
-        raise ApiError(422, _ONE_COMPONENT, one)
+        raise ApiError.of(422, _ONE_COMPONENT, one)
     return create(db, who, m.BasePoint(**{**values, "name": name}, created_at=utcnow()))
 
 
@@ -91,7 +89,7 @@ def patch_base_point(db: Session, who: Any, base_point_id: int, values: dict[str
     one = both_or_neither_deflection(values.get("deflection_xi_arcsec", row.deflection_xi_arcsec),
                                      values.get("deflection_eta_arcsec", row.deflection_eta_arcsec))
     if one:
-        raise ApiError(422, _ONE_COMPONENT, one)
+        raise ApiError.of(422, _ONE_COMPONENT, one)
     return update(db, who, row, values)
 
 
@@ -99,7 +97,7 @@ def patch_base_point(db: Session, who: Any, base_point_id: int, values: dict[str
 
 def create_instrument(db: Session, who: Any, values: dict[str, Any]) -> m.Instrument:
     if registers.instrument_by_serial(db, values["serial"]) is not None:
-        raise conflict(f"an instrument with serial {values['serial']!r} exists", "serial")
+        raise conflict("registers.instrument_serial_exists", "serial", serial=values['serial'])
     return create(db, who, m.Instrument(**values, created_at=utcnow()))
 
 
@@ -123,12 +121,12 @@ def _check_campaign(db: Session, values: dict, row: m.Campaign | None = None) ->
     start = values.get("starts_on", row.starts_on if row else None)
     end = values.get("ends_on", row.ends_on if row else None)
     if start and end and end < start:
-        raise ApiError(422, "the campaign ends before it starts", "ends_on")
+        raise ApiError.of(422, "registers.campaign_ends_before", "ends_on")
     name = values.get("name")
     if name is not None:
         other = registers.campaign_by_name(db, name)
         if other is not None and (row is None or other.id != row.id):
-            raise conflict(f"a campaign named {name!r} exists", "name")
+            raise conflict("registers.campaign_named_exists", "name", name=name)
 
 
 def list_campaigns(db: Session) -> list[CampaignOut]:
@@ -162,7 +160,7 @@ def search_stars(db: Session, catalog_id: int, **query: Any) -> list[m.Star]:
     get_or_404(db, m.StarCatalog, catalog_id, "catalog")
     bad = text_problem(query.get("q"))
     if bad:
-        raise ApiError(422, bad[1], "q")
+        raise ApiError.of(422, bad[1], "q")
     return list(catalogs.search_stars(db, catalog_id, **query))
 
 
@@ -172,16 +170,15 @@ def import_catalog(db: Session, who: Any, name: str, fmt: str, content: str,
     name = registry_name(name)
     for other in catalogs.catalog_names(db):
         if registry_name(other) == name:
-            raise conflict(f"a catalog named {other!r} exists (names are compared after Unicode "
-                           "NFKC normalisation)", "name")
+            raise conflict("registers.catalog_named_exists", "name", other=other)
     try:
         if fmt == "csv":
             cat = read_csv(content, name)
         else:
             cat, _names = read_os_bsc(content, name)
     except InputError as exc:
-        raise InputError.collect([Problem(f"content: {p.field}" if p.field else "content", p.message)
-                                  for p in exc.problems]) from None
+        raise InputError([p.at(f"content: {p.field}" if p.field else "content")
+                          for p in exc.problems]) from None
     row = catalogs.store_catalog(db, who, cat, name, fmt, description=description or None)
     commit(db)
     return row

@@ -119,7 +119,11 @@ def change_exclusion(state: Any, db: Session, who: Any, session_id: int, sightin
     session_service.ensure_writer(s, who)
     if row.excluded == excluded:
         state_now = "excluded" if row.excluded else "included"
-        raise ApiError(409, f"sighting {sighting_id} is already {state_now}", "excluded")
+        raise ApiError.of(409,
+                          "review.sighting_already",
+                          "excluded",
+                          sighting_id=sighting_id,
+                          state_now=state_now)
     before = audit_log.snapshot(row)
     row.excluded = excluded
     row.exclusion_reason = reason if excluded else None

@@ -42,9 +42,7 @@ TRANSITIONS = {
     ("submitted", "approved"): "supervisor",
     ("submitted", "returned"): "supervisor",
 }
-FROZEN_MESSAGE = ("the session is submitted for review and frozen: withdraw the submission first "
-                  "(PATCH status \"draft\"; a supervisor may return it instead), change it, "
-                  "then submit again")
+FROZEN_MESSAGE = "sessions.frozen"
 
 
 def session_out(db: Session, s: m.ObservationSession) -> SessionOut:
@@ -63,10 +61,9 @@ def load(db: Session, session_id: int) -> m.ObservationSession:
 def ensure_owner(s: m.ObservationSession, who: Any) -> None:
     """403 unless the caller owns the session or supervises; 409 once approved."""
     if s.observer_id != who.user_id and (not who.at_least("supervisor") or who.own_work_only):
-        raise forbidden("observers and ingest station keys may change their own sessions only")
+        raise forbidden("sessions.observers_ingest_station")
     if s.status == "approved":
-        raise conflict("the session is approved and cannot change; record corrections in a new "
-                       "session or a new reduction version of an unapproved one", "status")
+        raise conflict("sessions.session_approved_cannot", "status")
 
 
 def ensure_writer(s: m.ObservationSession, who: Any) -> None:
@@ -82,7 +79,7 @@ def ensure_writer(s: m.ObservationSession, who: Any) -> None:
 def create_session(db: Session, who: Any, values: dict[str, Any]) -> SessionOut:
     observer_id = values.pop("observer_id", None) or who.user_id
     if observer_id != who.user_id and (not who.at_least("supervisor") or who.own_work_only):
-        raise forbidden("observers and ingest station keys create sessions for themselves only")
+        raise forbidden("sessions.observers_ingest_station_2")
     values["observer_id"] = observer_id
     check_references(db, values)
     if values.get("catalog_id") is None:
@@ -134,19 +131,21 @@ def patch_session(db: Session, who: Any, session_id: int, values: dict[str, Any]
     if "options" in values and values["options"] is None:
         values["options"] = {}
     if override is not None and (new_status != "approved" or not who.at_least("admin")):
-        raise forbidden("override_reason is for an admin approving a session the four-eyes rule "
-                        "would refuse; leave it out")
+        raise forbidden("sessions.override_reason_admin")
     overridden: list[str] = []
     if new_status is not None and new_status != s.status:
         rule = TRANSITIONS.get((s.status, new_status))
         if rule is None:
-            raise conflict(f"a {s.status} session cannot become {new_status}", "status")
+            raise conflict("sessions.session_cannot_become",
+                           "status",
+                           status=s.status,
+                           new_status=new_status)
         if rule == "supervisor" and not who.at_least("supervisor"):
-            raise forbidden("only supervisors approve or return sessions")
+            raise forbidden("sessions.only_supervisors_approve")
         if rule == "owner" and s.observer_id != who.user_id and not who.at_least("supervisor"):
-            raise forbidden("only the observer (or a supervisor) submits or withdraws a session")
+            raise forbidden("sessions.only_observer_supervisor")
         if new_status == "submitted" and not sightings.list_sightings(db, s.id):
-            raise conflict("the session has no sightings to submit", "status")
+            raise conflict("sessions.session_no_sightings_2", "status")
         values["status"] = new_status
         now = utcnow()
         if new_status == "submitted":
@@ -162,7 +161,7 @@ def patch_session(db: Session, who: Any, session_id: int, values: dict[str, Any]
             values["reviewed_at"] = now
     if comment is not None:
         if not who.at_least("supervisor"):
-            raise forbidden("only supervisors write review comments")
+            raise forbidden("sessions.only_supervisors_write")
         values["review_comment"] = comment
     if values:
         values["updated_at"] = utcnow()
@@ -184,16 +183,14 @@ def _check_four_eyes(db: Session, s: m.ObservationSession, who: Any, override: s
         return conflicts
     advice = ("give override_reason to override (audited)" if who.at_least("admin")
               else "another supervisor must approve it")
-    raise forbidden(f"four eyes: you may not approve this session: {'; '.join(conflicts)}; {advice}")
+    raise forbidden("sessions.four_eyes_you", conflicts='; '.join(conflicts), advice=advice)
 
 
 def _pin_approval(db: Session, s: m.ObservationSession) -> dict:
     """409 unless a stored reduction of the current sightings exists; the values to pin it."""
     red, why = lifecycle.approvable_reduction(db, s)
     if red is None:
-        raise conflict(f"approval needs a stored reduction of the current sightings: {why}. The "
-                       "observer withdraws the submission, reduces (POST .../reduce) and submits "
-                       "again, or a supervisor returns it", "status")
+        raise conflict("sessions.approval_needs_stored", "status", why=why)
     return {"approved_reduction_version": red.version, "approved_report_sha256": sha256_of(red.report)}
 
 
@@ -208,7 +205,7 @@ def parsed_document(db: Session, s: m.ObservationSession, options: dict | None =
     """The stored session's exchange document (raw) and parsed; 422 without sightings."""
     rows = sightings.list_sightings(db, s.id)
     if not rows:
-        raise ApiError(422, "the session has no sightings yet", field)
+        raise ApiError.of(422, "sessions.session_no_sightings", field)
     raw = store.session_document(db, s, rows, options)
     return raw, validate_document(raw)
 
@@ -228,16 +225,16 @@ def validate_sightings(data: Any) -> tuple[list[tuple[SightingIn, dict]], bool]:
     single = isinstance(data, dict)
     items = [data] if single else data
     if not isinstance(items, list):
-        raise ApiError(422, "send one sighting (a JSON object) or a JSON list of sightings", None)
+        raise ApiError.of(422, "sessions.send_one_sighting", None)
     if not items:
-        raise ApiError(422, "the list of sightings is empty", "sightings")
+        raise ApiError.of(422, "sessions.list_sightings_empty", "sightings")
     if len(items) > MAX_BATCH:
-        raise ApiError(413, f"at most {MAX_BATCH} sightings per request", "sightings")
+        raise ApiError.of(413, "sessions.most_sightings_per", "sightings", max_batch=MAX_BATCH)
     out, problems = [], []
     for i, raw in enumerate(items):
         prefix = None if single else f"sightings[{i}]"
         if not isinstance(raw, dict):
-            problems.append(Problem(prefix, "a sighting must be a JSON object"))
+            problems.append(Problem.of("sessions.sighting_must_json", prefix))
             continue
         try:
             out.append((SightingIn.model_validate(raw), raw))
@@ -310,7 +307,11 @@ def sighting_of(db: Session, s: m.ObservationSession, sighting_id: int) -> m.Sig
     """The session's sighting ``sighting_id`` (404 when it is not one of this session's)."""
     row = get_row(db, m.Sighting, sighting_id)
     if row is None or row.session_id != s.id:
-        raise ApiError(404, f"session {s.id} has no sighting {sighting_id}", "sighting_id")
+        raise ApiError.of(404,
+                          "sessions.session_no_sighting",
+                          "sighting_id",
+                          id=s.id,
+                          sighting_id=sighting_id)
     return row
 
 
@@ -321,7 +322,7 @@ def exclude_sighting(db: Session, who: Any, session_id: int, sighting_id: int, e
     row = sighting_of(db, s, sighting_id)
     ensure_writer(s, who)
     if excluded and not (reason or "").strip():
-        raise ApiError(422, "give the reason for excluding this reading", "reason")
+        raise ApiError.of(422, "sessions.give_reason_excluding", "reason")
     sightings.set_exclusion(db, who, row, excluded, reason)
     commit(db)
     return SightingOut.model_validate(row)
@@ -341,7 +342,7 @@ def reduce_session(state: Any, db: Session, who: Any, session_id: int,
     options = options or {}
     rows = sightings.list_sightings(db, s.id)
     if not rows:
-        raise ApiError(422, "the session has no sightings yet", "sightings")
+        raise ApiError.of(422, "sessions.session_no_sightings", "sightings")
     raw = store.session_document(db, s, rows, options)
     # options.pointing_model_id: a stored model of the session's instrument → options.pointing_model
     stored_model = pointing_models.apply_to_options(db, s, options, raw["options"])
@@ -366,5 +367,9 @@ def get_reduction(db: Session, session_id: int, version: int) -> ReductionOut:
     for r in reductions.session_reductions(db, session_id):
         if r.version == version:
             return ReductionOut.model_validate(r)
-    raise ApiError(404, f"session {session_id} has no reduction version {version}", "version")
+    raise ApiError.of(404,
+                      "sessions.session_no_reduction",
+                      "version",
+                      session_id=session_id,
+                      version=version)
 

@@ -198,13 +198,13 @@ def load_rule_set(name: str | None = None, grade: int | str = 2, field: str = "o
     try:
         grade_i = int(grade)
     except (TypeError, ValueError):
-        raise InputError(f"grade must be 1 or 2, not {grade!r}", "options.grade") from None
+        raise InputError.of("checker.grade_must_1", "options.grade", grade=grade) from None
     by_name = [r for r in _all() if r.name.lower() == str(name).strip().lower()]
     if not by_name:
         known = sorted({r.name for r in _all()})
-        raise InputError(f"unknown rule set {name!r}; known: {', '.join(known)}", field)
+        raise InputError.of("checker.unknown_rule_set", field, name=name, known=', '.join(known))
     for r in by_name:
         if r.grade == grade_i:
             return r
     grades = ", ".join(str(r.grade) for r in by_name)
-    raise InputError(f"rule set {name!r} has no grade {grade!r}; it has grade {grades}", "options.grade")
+    raise InputError.of("checker.rule_set_no", "options.grade", name=name, grade=grade, grades=grades)

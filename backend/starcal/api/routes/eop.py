@@ -42,7 +42,7 @@ def upload(body: EopUploadIn, request: Request, who: Supervisor, db: DbSession) 
     """Check, store and activate an IERS file; an unreadable or implausible one is refused (422)."""
     name = Path(body.filename).name
     if name in ("", ".", ".."):
-        raise ApiError(422, "give the file's own name, e.g. finals2000A.data", "filename")
+        raise ApiError.of(422, "eop.give_file_s", "filename")
     row = eop_store.receive(db, who, name, body.content)
     commit(db)
     eop_store.install(row, request.app.state.settings.eop_dir)

@@ -23,6 +23,7 @@ from pydantic import BaseModel, ConfigDict, Field, field_validator
 from ...astro.places import Site
 from ...astro.refraction import Meteo, standard_atmosphere
 from ...exchange import UtcInstant
+from ...messages import pydantic_error
 from ...planning import (
     ArcPlanOptions,
     EqualAltitudePlanOptions,
@@ -95,7 +96,7 @@ class PlanIn(Strict):
     @classmethod
     def _aware(cls, value: datetime | None) -> datetime | None:
         if value is not None and value.tzinfo is None:
-            raise ValueError("give the time zone: UTC instants end in 'Z' or '+00:00'")
+            raise pydantic_error("request.timezone")
         return value
 
 

@@ -17,6 +17,7 @@ from typing import Annotated, Any, Literal
 from fastapi import APIRouter, Request
 from pydantic import BaseModel, Field, model_validator
 
+from ...messages import pydantic_error
 from ...ranges import ELEVATION_DEG_RANGE, MAX_ID
 from ...reductions import pointing_model as pm
 from ...schemas import Strict
@@ -50,8 +51,7 @@ class PointingFitIn(Strict):
     def _one_source(self) -> PointingFitIn:
         given = [k for k in ("tpoint", "document", "session_id") if getattr(self, k) is not None]
         if len(given) != 1:
-            raise ValueError("give exactly one of tpoint (file text), document (time-angle exchange "
-                             f"document) or session_id; got {', '.join(given) or 'none'}")
+            raise pydantic_error("pointing.one_source", given=", ".join(given) or "none")
         if "terms" not in self.model_fields_set:  # the basic six, less those held fixed
             self.terms = [t for t in pm.BASIC_TERMS if t not in self.fixed]
         return self

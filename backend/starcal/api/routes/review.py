@@ -19,6 +19,7 @@ from typing import Literal
 from fastapi import APIRouter, Request
 from pydantic import BaseModel, ConfigDict, Field, field_validator
 
+from ...messages import pydantic_error
 from ...schemas import ReductionOut, SessionOut, SightingOut
 from ...schemas.views import ReviewBundle
 from ...services import review as service
@@ -40,7 +41,7 @@ class DecisionIn(BaseModel):
     @classmethod
     def _not_blank(cls, v: str) -> str:
         if not v.strip():
-            raise ValueError("write a comment: why the session is approved or returned")
+            raise pydantic_error("review.comment_required")
         return v.strip()
 
     override_reason: str | None = Field(
@@ -73,7 +74,7 @@ class ExclusionChangeIn(BaseModel):
     @classmethod
     def _reason_not_blank(cls, v: str) -> str:
         if not v.strip():
-            raise ValueError("give the reason for excluding or restoring this reading")
+            raise pydantic_error("review.reason_required")
         return v.strip()
 
 

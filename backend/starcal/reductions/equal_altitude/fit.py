@@ -61,11 +61,7 @@ def gauss_newton(
         x = x + fit.dx
         if abs(fit.dx[0]) < _CONVERGED_RAD and abs(fit.dx[1]) < _CONVERGED_RAD:
             return x, fit, k
-    raise InputError(
-        "the equal-altitude solution did not converge from the approximate site: give "
-        "site.latitude_deg / longitude_deg within a few degrees and check the targets",
-        "site",
-    )
+    raise InputError.of("fit.equal_altitude_solution", "site")
 
 
 

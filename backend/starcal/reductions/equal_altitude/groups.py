@@ -29,8 +29,7 @@ def group_labels(doc: Document, rows: np.ndarray, source: np.ndarray) -> tuple[n
     missing = [int(i) for i, g in zip(source, labels, strict=True) if g is None]
     if missing:
         raise InputError.collect([
-            Problem(f"sightings[{i}].group", "some sightings name a group and this one does not: "
-                    "give every sighting its group label") for i in missing
+            Problem.of("groups.some_sightings_name", f"sightings[{i}].group") for i in missing
         ])
     return np.array(labels, dtype=object), notes
 
@@ -43,20 +42,24 @@ def validate_groups(labels, keys, mjd: np.ndarray, readings: Readings, opts: Opt
         first = int(readings.index[np.flatnonzero(sel)[0]])
         n_stars = np.unique(keys[sel]).size
         if n_stars < MIN_STARS:
-            problems.append(Problem(
-                f"sightings[{first}].group",
-                f"group {g!r} has {n_stars} star(s): at least {MIN_STARS} stars are needed to solve "
-                "latitude, longitude and the altitude term (the standard asks for 12 to 16)"))
+            problems.append(Problem.of("groups.group_star_s",
+                                       f"sightings[{first}].group",
+                                       g=g,
+                                       n_stars=n_stars,
+                                       min_stars=MIN_STARS))
         if sel.sum() <= n_unknowns + 1:
-            problems.append(Problem(
-                f"sightings[{first}].group",
-                f"group {g!r} has {int(sel.sum())} sightings: more than {n_unknowns + 1} are needed"))
+            problems.append(Problem.of("groups.group_sightings_more",
+                                       f"sightings[{first}].group",
+                                       g=g,
+                                       sum=int(sel.sum()),
+                                       value=n_unknowns + 1))
         span_h = (mjd[sel].max() - mjd[sel].min()) * 24.0
         if span_h > opts.max_group_span_h:
-            problems.append(Problem(
-                f"sightings[{first}].group",
-                f"the sightings of group {g!r} lie {span_h / 24.0:.2f} days apart: one group is one "
-                f"session (at most {opts.max_group_span_h:g} h); give each session its own group label"))
+            problems.append(Problem.of("groups.sightings_group_lie",
+                                       f"sightings[{first}].group",
+                                       g=g,
+                                       value=span_h / 24.0,
+                                       max_group_span_h=opts.max_group_span_h))
     if problems:
         raise InputError.collect(problems)
 

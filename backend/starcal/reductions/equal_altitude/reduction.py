@@ -83,9 +83,7 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
     """Equal-altitude report: group solutions, the point result, personal equation, checks."""
     opts = parse_options(doc)
     if doc.site is None:
-        raise InputError(
-            "equal altitude needs an approximate site (latitude_deg, longitude_deg, height_m) to "
-            "start from: a map or tablet GNSS position is enough", "site")
+        raise InputError.of("reduction.equal_altitude_needs", "site")
     given = doc.site
     coords = site_coordinates(given)
     doc, readings, skipped = prepare_skipping(doc, ctx, need_utc=True)

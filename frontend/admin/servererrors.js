@@ -2,7 +2,8 @@
 // language: the field by its form label, the message by the patterns the API is known to use
 // (pydantic range/length/choice messages and StarCal's own); an unknown message is shown as the
 // server wrote it, marked as such. A message that carries a stable `code` is looked up first.
-import { t } from "../review/common.js";
+import { language, t } from "../review/common.js";
+import { knownCode, serverText } from "../servermessages.js";
 import { has } from "./text.js";
 
 const WHAT = {
@@ -56,6 +57,7 @@ export function serverMessage(item) {
   if (item && item.code) {
     const key = `admin.code.${item.code}`;
     if (has(key)) return t(key, item.params || {});
+    if (knownCode(item.code)) return serverText(item, language());
   }
   const message = String((item && item.message) || "");
   for (const [re, key, params] of PATTERNS) {

@@ -1,6 +1,8 @@
 // Calls to the StarCal REST API with the kept bearer token. Every answer is normalised to
 // {ok, status, data, problems: [{field, message}]}; network failures give status 0.
 
+import { serverText } from "../servermessages.js";
+
 const TOKEN_KEY = "starcal.token";
 const USER_KEY = "starcal.user";
 
@@ -22,7 +24,7 @@ export function forgetLogin() {
   localStorage.removeItem(USER_KEY);
 }
 
-/** FastAPI/StarCal error bodies → [{field, message}] */
+/** FastAPI/StarCal error bodies → [{field, message}]; a coded problem's message is in the user's language */
 export function problemsOf(body) {
   const detail = body && body.detail !== undefined ? body.detail : body;
   if (typeof detail === "string") return [{ field: null, message: detail }];
@@ -33,6 +35,7 @@ export function problemsOf(body) {
         const field = loc.reduce((acc, p) => (typeof p === "number" ? `${acc}[${p}]` : acc ? `${acc}.${p}` : p), "");
         return { field: field || null, message: d.msg || String(d) };
       }
+      if (d && d.code) return { field: d.field ?? null, message: serverText(d), code: d.code, params: d.params || {} };
       return { field: d?.field ?? null, message: d?.message ?? String(d) };
     });
   }

@@ -1,5 +1,6 @@
 // Shared helpers of the review pages: messages, API calls with the stored token, small DOM tools.
 import { MESSAGES } from "./messages.js";
+import { serverText } from "../servermessages.js";
 
 const TOKEN_KEYS = ["starcal.token"];
 let i18n = null;
@@ -69,7 +70,7 @@ export function signOut() {
 export class ApiError extends Error {
   constructor(status, detail) {
     const msg = Array.isArray(detail)
-      ? detail.map((d) => (d.field ? `${d.field}: ${d.message}` : d.message || JSON.stringify(d))).join("; ")
+      ? detail.map((d) => (d.field ? `${d.field}: ${serverText(d, lang)}` : d.code || d.message ? serverText(d, lang) : JSON.stringify(d))).join("; ")
       : String(detail);
     super(msg);
     this.status = status;

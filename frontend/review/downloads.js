@@ -4,7 +4,8 @@
 // to the link, with what to do.
 
 import { registerMessages, t } from "../i18n.js";
-import { getToken } from "./common.js";
+import { getToken, language } from "./common.js";
+import { serverText } from "../servermessages.js";
 
 registerMessages({
   en: {
@@ -63,7 +64,7 @@ async function download(link) {
   link.removeAttribute("aria-busy");
   if (!res.ok) {
     let detail = res.statusText;
-    try { detail = JSON.stringify((await res.json()).detail); } catch (_e) { /* not JSON */ }
+    try { detail = (await res.json()).detail.map((d) => serverText(d, language())).join("; "); } catch (_e) { /* not JSON */ }
     slot.textContent = res.status === 401 ? t("review.download_401") : res.status === 403 ? t("review.download_403")
       : t("review.download_failed", { status: res.status, detail });
     slot.classList.add("error");

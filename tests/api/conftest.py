@@ -57,6 +57,41 @@ def _check_every_report_against_the_published_schema() -> None:
 
 _check_every_report_against_the_published_schema()
 
+
+def _check_every_error_answer_carries_a_code() -> None:
+    """Every 4xx/5xx answer the suite's TestClients receive is ``{"detail": [...]}`` whose every
+    item carries a ``code`` of starcal.messages and its ``params`` (so the apps can say it in
+    the user's language); for StarCal's own codes the English ``message`` is exactly the
+    template filled with the params. An answer without them fails the test that got it."""
+    from starcal.exchange import PYDANTIC_CODES
+    from starcal.messages import MESSAGES, render
+    from starlette.testclient import TestClient
+
+    pydantic_worded = {code for code, _ in PYDANTIC_CODES.values()} | {"request.invalid", "http.error",
+                                                                        "http.not_found",
+                                                                        "http.method_not_allowed"}
+    original = TestClient.request
+
+    def request(self, method, url, *args, **kwargs):
+        answer = original(self, method, url, *args, **kwargs)
+        if answer.status_code >= 400 and str(method).upper() != "HEAD" and answer.content:
+            body = answer.json()
+            detail = body.get("detail") if isinstance(body, dict) else None
+            assert isinstance(detail, list) and detail, f"{method} {url} → {answer.status_code}: {body!r}"
+            for item in detail:
+                code, params = item.get("code"), item.get("params")
+                assert code in MESSAGES and isinstance(params, dict), (
+                    f"{method} {url} → {answer.status_code}: a problem without a known code: {item!r}")
+                if code not in pydantic_worded:
+                    assert render(code, params) == item["message"], (
+                        f"{method} {url}: {code} {params} does not render to {item['message']!r}")
+        return answer
+
+    TestClient.request = request  # type: ignore[method-assign]
+
+
+_check_every_error_answer_carries_a_code()
+
 PASSWORDS = {
     "admin": "admin-secret-1",
     "supervisor": "super-secret-1",

@@ -142,10 +142,9 @@ class SightingIn(_Strict):
     def _miss_pairs(cls, value: float | None, info) -> float | None:
         unit = info.field_name.removeprefix("miss_y_")
         if (info.data.get(f"miss_x_{unit}") is None) != (value is None):
-            raise ValueError(f"give miss_x_{unit} and miss_y_{unit} together (the star image's "
-                             "offset from the boresight in the camera frame)")
+            raise messages.pydantic_error("document.miss_pair", unit=unit)
         if unit == "px" and value is not None and info.data.get("miss_x_arcsec") is not None:
-            raise ValueError("give the miss distance in arcsec or in pixels, not both")
+            raise messages.pydantic_error("document.miss_units")
         return value
 
     @field_validator("utc")
@@ -154,7 +153,7 @@ class SightingIn(_Strict):
         if value is None:
             return None
         if value.tzinfo is None:
-            raise ValueError("give the time zone: UTC instants end in 'Z' or '+00:00'")
+            raise messages.pydantic_error("request.timezone")
         return value.astimezone(UTC)
 
 

@@ -197,6 +197,11 @@ MESSAGES: dict[str, str] = {
     "deps.needs_role_you": "this needs the {role} role; you are signed in as {role_2}",
     "deps.station_key_unknown": "station key unknown or revoked: ask a supervisor for a new one",
     "document.finite_number": "must be a finite number (NaN and Infinity are not readings)",
+    "document.miss_pair": (
+        "give miss_x_{unit} and miss_y_{unit} together (the star image's offset from the boresight in the "
+        "camera frame)"
+    ),
+    "document.miss_units": "give the miss distance in arcsec or in pixels, not both",
     "document.unknown_field": "unknown field (check the spelling; see the exchange format in the README)",
     "eop.give_file_s": "give the file's own name, e.g. finals2000A.data",
     "eop.holds_no_earth": "{path} holds no Earth-orientation rows",

@@ -11,10 +11,12 @@ from __future__ import annotations
 
 import ast
 import json
+import os
 import re
 import shutil
 import string
 import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -46,6 +48,7 @@ DYNAMIC_CODES = {
     ("astro/eop_checks.py", "code"),        # _refuse passes its code on
     ("errors.py", "code"),                  # InputError.of, Problem.of
     ("messages.py", "code"),                # pydantic_error
+    ("exchange.py", "codes[kind]"),         # REQUEST_CODES / DOCUMENT_CODES: literal codes
 }
 #: where a Problem is built from parts rather than from a code (the pydantic and HTTP adapters)
 RAW_PROBLEMS = {"exchange.py", "api/errors.py", "messages.py"}
@@ -197,9 +200,9 @@ def test_chinese_rendering_fills_the_params_and_translates_record_kinds():
 
 
 def test_docs_list_every_code():
-    proc = subprocess.run(["python", str(REPO / "scripts" / "error_codes.py"), "--check"], cwd=REPO,
+    proc = subprocess.run([sys.executable, str(REPO / "scripts" / "error_codes.py"), "--check"], cwd=REPO,
                           capture_output=True, text=True, check=False,
-                          env={"PYTHONPATH": str(REPO / "backend"), "PATH": "/usr/bin:/bin"})
+                          env={**os.environ, "PYTHONPATH": str(REPO / "backend")})
     assert proc.returncode == 0, "docs/api.md's Error codes differ: run scripts/error_codes.py " + proc.stderr
 
 

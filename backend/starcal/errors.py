@@ -12,7 +12,7 @@ mountain cannot phone anyone. Every problem carries a stable ``code`` from
 from __future__ import annotations
 
 import dataclasses
-from typing import Any
+from typing import Any, Self
 
 from . import messages
 
@@ -56,12 +56,12 @@ class InputError(StarCalError, ValueError):
             f"{p.field}: {p.message}" if p.field else p.message for p in self.problems))
 
     @classmethod
-    def of(cls, code: str, where: str | None = None, /, **params: Any) -> InputError:
+    def of(cls, code: str, where: str | None = None, /, **params: Any) -> Self:
         """One problem: ``InputError.of("options.bool", "options.reject_outliers")``."""
         return cls([Problem.of(code, where, **params)])
 
     @classmethod
-    def collect(cls, problems: list[Problem]) -> InputError:
+    def collect(cls, problems: list[Problem]) -> Self:
         return cls(problems)
 
     def to_dict(self) -> dict:

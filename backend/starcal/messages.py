@@ -86,6 +86,7 @@ MESSAGES: dict[str, str] = {
     "accounts.1_64_letters": "1 to 64 letters, digits or . _ @ -",
     "accounts.choose_password_different": "choose a password different from the current one",
     "accounts.current_password_wrong": "the current password is wrong",
+    "accounts.last_admin": "{username!r} is the last active admin: make another admin first",
     "accounts.only_admin_may": (
         "only an admin may create a key for another account; create it for yourself (leave out user_id) or "
         "ask an admin"

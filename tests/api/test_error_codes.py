@@ -54,6 +54,21 @@ DYNAMIC_CODES = {
 RAW_PROBLEMS = {"exchange.py", "api/errors.py", "messages.py"}
 
 
+def _input_errors() -> set[str]:
+    """InputError and every class of the package derived from it (by name)."""
+    bases: dict[str, set[str]] = {}
+    for path in PACKAGE.rglob("*.py"):
+        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+            if isinstance(node, ast.ClassDef):
+                bases[node.name] = {ast.unparse(b).split(".")[-1] for b in node.bases}
+    found = {"InputError"}
+    while True:
+        more = {name for name, b in bases.items() if b & found} - found
+        if not more:
+            return found
+        found |= more
+
+
 def _callee(node: ast.Call) -> str | None:
     f = node.func
     if isinstance(f, ast.Name):
@@ -86,7 +101,11 @@ def test_every_raise_site_names_a_code_of_the_catalog():
     """No InputError, ApiError, Problem, conflict … is built from a bare English message, and
     every literal code exists; the few non-literal codes are the reviewed DYNAMIC_CODES."""
     coded, dynamic, bare = 0, set(), []
+    errors = _input_errors() - {"UnknownStarError"}  # that one takes a name and suggestions
+    assert {"ApiError", "LastAdminError"} <= errors
     for rel, node, callee in _sites():
+        if callee is not None and callee.endswith(".of") and callee.split(".")[0] in errors:
+            callee = "ApiError.of" if callee == "ApiError.of" else "InputError.of"
         if callee in CODED:
             i = CODED[callee]
             if len(node.args) <= i:
@@ -104,7 +123,7 @@ def test_every_raise_site_names_a_code_of_the_catalog():
             else:
                 dynamic.add((rel, ast.unparse(arg).replace('"', "'")))
                 coded += 1
-        elif callee in ("InputError", "ApiError"):
+        elif callee in errors:
             i = 1 if callee == "ApiError" else 0
             arg = node.args[i] if len(node.args) > i else None
             if isinstance(arg, ast.Constant | ast.JoinedStr | ast.BinOp):
@@ -196,7 +215,7 @@ def test_chinese_rendering_fills_the_params_and_translates_record_kinds():
               [{"code": "range.le", "params": {"le": 90}, "message": "Input should be less than or equal to 90"},
                {"code": "record.not_found", "params": {"what": "base point", "id": 12}, "message": "no base point with id 12"},
                {"code": "a.code_of_a_newer_server", "params": {}, "message": "something new"}])
-    assert got == ["应小于或等于 90", "没有 id 为 12 的基点", "（服务器原文）something new", "something new"]
+    assert got == ["应小于或等于 90", "不存在编号为 12 的基准点", "（服务器原文）something new", "something new"]
 
 
 def test_docs_list_every_code():

@@ -43,8 +43,7 @@ def check_last_admin(db: Session, user: m.User, changes: dict[str, Any]) -> None
     deactivated = changes.get("active", True) is False
     if (demoted or deactivated) and active_admins(db) <= 1:
         field = "role" if demoted else "active"
-        raise LastAdminError(f"{user.username!r} is the last active admin: make another admin "
-                             "first", field)
+        raise LastAdminError.of("accounts.last_admin", field, username=user.username)
 
 
 def update_user(db: Session, actor: Any, user: m.User, changes: dict[str, Any]) -> m.User:

@@ -160,9 +160,8 @@ def _js(script: str, data: object) -> object:
     """Run ``script`` (an ES module body with ``m`` = servermessages.js and ``input``) in node."""
     prelude = (f"const m = await import({json.dumps(FRONTEND_CATALOG.as_uri())});\n"
                "const input = JSON.parse(require('fs').readFileSync(0, 'utf8'));\n")
-    proc = subprocess.run([_node(), "--input-type=module", "-e",
-                           "import { createRequire } from 'module'; const require = createRequire(import.meta.url);\n"
-                           + prelude + script],
+    head = "import { createRequire } from 'module'; const require = createRequire(import.meta.url);\n"
+    proc = subprocess.run([_node(), "--input-type=module", "-e", head + prelude + script],
                           input=json.dumps(data), capture_output=True, text=True, timeout=60, check=False)
     assert proc.returncode == 0, proc.stderr
     return json.loads(proc.stdout)
@@ -212,10 +211,13 @@ def test_frontend_renders_english_exactly_as_the_server():
 def test_chinese_rendering_fills_the_params_and_translates_record_kinds():
     got = _js("console.log(JSON.stringify([m.serverText(input[0], 'zh-CN'), m.serverText(input[1], 'zh-CN'),"
               " m.serverText(input[2], 'zh-CN'), m.serverText(input[2], 'en')]));",
-              [{"code": "range.le", "params": {"le": 90}, "message": "Input should be less than or equal to 90"},
-               {"code": "record.not_found", "params": {"what": "base point", "id": 12}, "message": "no base point with id 12"},
+              [{"code": "range.le", "params": {"le": 90},
+                "message": "Input should be less than or equal to 90"},
+               {"code": "record.not_found", "params": {"what": "base point", "id": 12},
+                "message": "no base point with id 12"},
                {"code": "a.code_of_a_newer_server", "params": {}, "message": "something new"}])
-    assert got == ["应小于或等于 90", "不存在编号为 12 的基准点", "（服务器原文）something new", "something new"]
+    assert got == ["应小于或等于 90", "不存在编号为 12 的基准点", "（服务器原文）something new",
+                   "something new"]
 
 
 def test_docs_list_every_code():

@@ -144,7 +144,7 @@ def test_validators_refuse_with_a_code():
             if isinstance(node, ast.FunctionDef) and any(
                     "validator" in ast.unparse(d) for d in node.decorator_list):
                 for inner in ast.walk(node):
-                    if isinstance(inner, ast.Raise) and inner.exc is not None and "ValueError" in ast.unparse(inner.exc):
+                    if isinstance(inner, ast.Raise) and "ValueError" in ast.unparse(inner.exc or node):
                         found.append(f"{path.relative_to(PACKAGE)}:{inner.lineno}")
     assert not found, found
 

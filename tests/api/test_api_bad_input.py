@@ -25,7 +25,7 @@ def fields(r) -> list:
     body = r.json()
     assert set(body) == {"detail"} and body["detail"], body
     for item in body["detail"]:
-        assert set(item) == {"field", "message"} and item["message"]
+        assert set(item) == {"field", "message", "code", "params"} and item["message"]
     return [d["field"] for d in body["detail"]]
 
 

@@ -118,7 +118,7 @@ def test_failed_reduction_stores_no_flag_and_no_version(api, night, monkeypatch)
     from starcal.reductions import arc_length
 
     def refuses(doc, ctx):
-        raise InputError("too few pairs left", "sightings")
+        raise InputError.of("arc_pointing.no_pairs_fit", "sightings")
 
     monkeypatch.setattr(arc_length, "reduce", refuses)
     audit_before = _count(api, m.AuditEntry)

@@ -99,6 +99,10 @@ MESSAGES: dict[str, str] = {
     "accounts.station_keys_cannot_3": "station keys cannot create keys",
     "accounts.user_exists": "user {username!r} exists",
     "arc_length.band_needs_0": "the band needs 0 ≤ min_elevation_deg < max_elevation_deg ≤ 89",
+    "arc_length.burst_spans_s": (
+        "burst {label!r} spans {span:.0f} s, more than {max_burst_span_s:g} s: a burst is the frames of "
+        "one pointing; give each pointing its own label"
+    ),
     "arc_length.catalog_holds_no": "the catalog holds no Polaris (HIP 11767)",
     "arc_length.choose_between_1": "choose between 1 and 60 stars",
     "arc_length.classic_mode_without": (
@@ -145,6 +149,10 @@ MESSAGES: dict[str, str] = {
     "body.request_body_empty": "the request body is empty: send a JSON document",
     "bursts.burst_mixes_burst": (
         "burst {names!r} mixes {targets!r} and {targets_2!r}: a burst is the frames of one star"
+    ),
+    "bursts.burst_mixes_face": (
+        "burst {names!r} mixes face {faces} and face {faces_2}: a burst is the frames of one star on one "
+        "face (give each face its own burst label)"
     ),
     "catalog.csv_header_lacks": "CSV header lacks {missing}; expected columns: {csv_columns}",
     "catalog.csv_holds_no": "the CSV holds no stars",

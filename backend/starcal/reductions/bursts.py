@@ -51,8 +51,10 @@ def _group_median(g: np.ndarray, v: np.ndarray, n_groups: int) -> np.ndarray:
 
 
 def screen(labels: list[str], targets: list[str], az_deg: np.ndarray, el_deg: np.ndarray,
-           t_s: np.ndarray | None, sightings: list[int]) -> tuple[np.ndarray, list[dict]]:
-    """(keep mask, one summary per burst) for frames all carrying a burst label."""
+           t_s: np.ndarray | None, sightings: list[int],
+           faces: list[str] | None = None) -> tuple[np.ndarray, list[dict]]:
+    """(keep mask, one summary per burst) for frames all carrying a burst label; a burst is
+    one star on one face (``faces``, default all L)."""
     names, g = np.unique(np.array(labels, dtype=object), return_inverse=True)
     k = len(names)
     first = np.zeros(k, dtype=int)
@@ -64,6 +66,12 @@ def screen(labels: list[str], targets: list[str], az_deg: np.ndarray, el_deg: np
                                 names=names[g[i]],
                                 targets=targets[first[g[i]]],
                                 targets_2=targets[i])
+        if faces is not None and faces[i] != faces[first[g[i]]]:
+            raise InputError.of("bursts.burst_mixes_face",
+                                f"sightings[{sightings[i]}].face",
+                                names=names[g[i]],
+                                faces=faces[first[g[i]]],
+                                faces_2=faces[i])
     daz = (az_deg - az_deg[first][g] + 180.0) % 360.0 - 180.0
     de = el_deg - el_deg[first][g]
     x, y = daz * np.cos(np.radians(el_deg)) * 3600.0, de * 3600.0
@@ -113,16 +121,19 @@ def screen_document(doc: Document, rows: list[SightingIn], index: np.ndarray,
     sel = np.flatnonzero(has)
     sub = [rows[i] for i in sel]
     t_s = None
-    if all(s.utc is not None for s in sub):
-        t0 = min(s.utc for s in sub)
-        t_s = np.array([(s.utc - t0).total_seconds() for s in sub])
-    keep_sub, summary = screen([s.burst for s in sub], [s.target for s in sub], az_deg[sel],
-                               el_deg[sel], t_s, [int(index[i]) for i in sel])
+    instants = [s.utc for s in sub if s.utc is not None]
+    t0 = min(instants) if len(instants) == len(sub) else None
+    if t0 is not None:
+        t_s = np.array([(t - t0).total_seconds() for t in instants])
+    labels = [str(s.burst) for s in sub]
+    keep_sub, summary = screen(labels, [s.target for s in sub], az_deg[sel],
+                               el_deg[sel], t_s, [int(index[i]) for i in sel],
+                               [s.face or "L" for s in sub])
     keep = np.ones(len(rows), dtype=bool)
     keep[sel] = keep_sub
     block = {"bursts": summary, "frames_rejected": int((~keep).sum()),
              "rule": f"offset from the burst's straight line in time beyond max({K_SIGMA:g} σ, "
                      f"{FLOOR_ARCSEC:g}″), σ = median offset / √(2 ln 2); bursts of ≥ {MIN_FRAMES} frames; "
                      "rejected frames are left out of the reduction",
-             "time_origin_utc": None if t_s is None else min(s.utc for s in sub).isoformat()}
+             "time_origin_utc": None if t0 is None else t0.isoformat()}
     return keep, block

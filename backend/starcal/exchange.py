@@ -295,7 +295,7 @@ def parse_document(data: Any, skip_bad: bool = False) -> Document:
     valid sighting left) still fail the whole document.
     """
     if not isinstance(data, dict):
-        raise InputError.of("exchange.document_must_json", None)
+        raise InputError.of("document.not_object", None)
     try:
         return Document.model_validate(data)
     except ValidationError as exc:
@@ -342,7 +342,7 @@ def loads(text: str | bytes, skip_bad: bool = False, options: dict | None = None
     try:
         data = jsontext.loads(text, parse_constant=float)
     except json.JSONDecodeError as exc:
-        raise InputError.of("body.not_valid_json_2", None, msg=exc.msg, lineno=exc.lineno,
+        raise InputError.of("body.json_syntax", None, msg=exc.msg, lineno=exc.lineno,
                             colno=exc.colno) from None
     if options and isinstance(data, dict):
         own = data.get("options")

@@ -58,8 +58,8 @@ def loads(text: str | bytes, parse_constant: Callable[[str], Any] | None = None)
         return json.loads(text, object_pairs_hook=_pairs, parse_int=_int, parse_constant=parse_constant)
     except _Duplicate as exc:
         key = exc.args[0]
-        raise InputError.of("jsontext.key_given_twice", key, key=key) from None
+        raise InputError.of("request.duplicate_key", key, key=key) from None
     except _LongInt:
-        raise InputError.of("jsontext.number_more_than",
+        raise InputError.of("request.long_integer",
                             _key_of_long_int(text),
                             max_int_digits=MAX_INT_DIGITS) from None

@@ -63,13 +63,13 @@ def configure_logging(log_format: str = "text", level: str = "info", stream=None
     """Install StarCal's handler on the root logger (replacing an earlier one: idempotent)."""
     fmt = (log_format or "text").strip().lower()
     if fmt not in FORMATS:
-        raise InputError.of("logs.use_one",
+        raise InputError.of("config.log_format",
                             "STARCAL_LOG_FORMAT",
                             log_format=log_format,
                             formats=', '.join(FORMATS))
     lvl = (level or "info").strip().lower()
     if lvl not in LEVELS:
-        raise InputError.of("logs.use_one_2", "STARCAL_LOG_LEVEL", level=level, levels=', '.join(LEVELS))
+        raise InputError.of("config.log_level", "STARCAL_LOG_LEVEL", level=level, levels=', '.join(LEVELS))
     handler = logging.StreamHandler(stream or sys.stderr)
     handler.set_name(_HANDLER_NAME)
     handler.addFilter(RequestIdFilter())

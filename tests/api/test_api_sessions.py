@@ -214,7 +214,7 @@ def test_reduction_failing_midway_stores_nothing(api, night, monkeypatch):
     from starcal.reductions import arc_length
 
     def refuses(doc, ctx):
-        raise InputError.of("pairing.pairing_explicit_needs", "sightings[5].target")
+        raise InputError.of("pairing.label_missing", "sightings[5].target")
 
     def crashes(doc, ctx):
         raise ZeroDivisionError("float division by zero")

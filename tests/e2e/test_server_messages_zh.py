@@ -84,7 +84,7 @@ def test_review_and_admin_pages_show_the_servers_refusals_in_chinese(new_context
                                                   "longitude_deg": 120.0}).status_code == 201
     again = api_client.post("/api/v1/sites", json={"name": name, "latitude_deg": 30.5,
                                                    "longitude_deg": 120.0})
-    assert again.status_code == 409 and again.json()["detail"][0]["code"] == "registers.named_exists_names"
+    assert again.status_code == 409 and again.json()["detail"][0]["code"] == "registers.name_exists"
     open_admin(page, "sites", ADMIN, lang="zh-CN")
     page.click("#new-sites")
     fill(page, "sites", {"name": name, "latitude_deg": "30.5", "longitude_deg": "120"})

@@ -33,24 +33,24 @@ def _no_constants(name: str) -> float:
 async def read_json(request: Request) -> Any:
     raw = await request.body()
     if not raw.strip():
-        raise ApiError.of(422, "body.request_body_empty", None)
+        raise ApiError.of(422, "body.empty", None)
     try:
         data = jsontext.loads(raw, parse_constant=_no_constants)
     except _Constant as exc:
         hit = _CONSTANT.search(raw)
         field = hit.group(1).decode("utf-8", "replace") if hit else None
-        raise ApiError.of(422, "body.not_valid_json", field, args=exc.args[0]) from None
+        raise ApiError.of(422, "body.non_finite_literal", field, args=exc.args[0]) from None
     except UnicodeDecodeError:
-        raise ApiError.of(400, "body.body_not_utf", None) from None
+        raise ApiError.of(400, "body.not_utf8", None) from None
     except json.JSONDecodeError as exc:
         raise ApiError.of(422,
-                          "body.not_valid_json_2",
+                          "body.json_syntax",
                           None,
                           msg=exc.msg,
                           lineno=exc.lineno,
                           colno=exc.colno) from None
     except RecursionError:
-        raise ApiError.of(422, "body.json_nested_too", None) from None
+        raise ApiError.of(422, "body.too_deep", None) from None
     found = text_problem(data)
     if found:
         raise ApiError.of(422, found[1], found[0] or None)

@@ -103,9 +103,9 @@ def current_principal(
         row = users.api_key_by_prefix(db, prefix) if prefix else None
         if row is None or row.revoked_at is not None or not same_hash(row.key_hash, hash_api_key(
                 api_key.strip())):
-            raise unauthorized("deps.station_key_unknown")
+            raise unauthorized("auth.key_revoked")
         if not row.user.active:
-            raise unauthorized("deps.account_station_key")
+            raise unauthorized("auth.key_account_disabled")
         why = refusal(row.scope, request.method, request.url.path)
         if why:
             raise forbidden(why)
@@ -137,7 +137,7 @@ def require_role(role: str) -> Callable[..., Principal]:
 
     def dependency(who: CurrentUser) -> Principal:
         if not who.at_least(role):
-            raise forbidden("deps.needs_role_you", role=role, role_2=who.role)
+            raise forbidden("auth.role_needed", role=role, role_2=who.role)
         return who
 
     dependency.__name__ = f"require_{role}"

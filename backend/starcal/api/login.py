@@ -89,7 +89,7 @@ class SignIn:
         if wait > 0:
             seconds = max(1, math.ceil(wait))
             raise ApiError.of(429,
-                              "login.too_many_failed",
+                              "auth.throttled",
                               "username",
                               headers={"Retry-After": str(seconds)},
                               seconds=seconds)
@@ -97,7 +97,7 @@ class SignIn:
             busy = self._pending >= self.queue_max
             self._pending += 0 if busy else 1
         if busy:
-            raise ApiError.of(429, "login.too_many_sign", "username", headers={"Retry-After": "2"})
+            raise ApiError.of(429, "auth.busy", "username", headers={"Retry-After": "2"})
         try:
             user = await run_in_threadpool(lookup, db, attempt.username)
             ok = await asyncio.get_running_loop().run_in_executor(
@@ -112,7 +112,7 @@ class SignIn:
         await run_in_threadpool(_audit, db, user, attempt, ok)
         if not ok:
             raise ApiError.of(401,
-                              "login.wrong_username_password",
+                              "auth.wrong_password",
                               "password",
                               headers={"WWW-Authenticate": "Bearer"})
         return user

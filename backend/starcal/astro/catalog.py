@@ -164,12 +164,12 @@ def read_os_bsc(text: str, name: str = "os-bsc") -> tuple[Catalog, list[dict]]:
                 for k in ("parallax_mas", "pmra_cosdec_masyr", "pmdec_masyr", "rv_kms", "vmag")
             }
         except ValueError as exc:
-            problems.append(Problem.of("catalog.not_os_bsc", f"line {lineno}", exc=exc))
+            problems.append(Problem.of("catalog.os_bsc_record", f"line {lineno}", exc=exc))
             if len(problems) >= 10:
                 break
             continue
         if not (0.0 <= ra < 2 * math.pi + 1e-9 and -math.pi / 2 <= dec <= math.pi / 2):
-            problems.append(Problem.of("catalog.right_ascension_declination", f"line {lineno}"))
+            problems.append(Problem.of("catalog.os_bsc_place_range", f"line {lineno}"))
             continue
         implausible = astrometry_problems(
             _nan0(values["pmra_cosdec_masyr"]), _nan0(values["pmdec_masyr"]),
@@ -196,7 +196,7 @@ def read_os_bsc(text: str, name: str = "os-bsc") -> tuple[Catalog, list[dict]]:
     if problems:
         raise InputError.collect(problems)
     if not cols["hip"]:
-        raise InputError.of("catalog.file_holds_no", "file")
+        raise InputError.of("catalog.os_bsc_empty", "file")
     cat = _from_columns(name, cols, angles_in_rad=True, labels=labels)
     cat.description = "OS bright-star catalog (Hipparcos-2 astrometry, ICRS, epoch J1991.25 TT)"
     return cat, names
@@ -228,13 +228,13 @@ def read_csv(text: str, name: str = "csv") -> Catalog:
     header = [h.strip() for h in (reader.fieldnames or [])]
     missing = [c for c in ("ra_deg", "dec_deg") if c not in header]
     if missing:
-        raise InputError.of("catalog.csv_header_lacks",
+        raise InputError.of("catalog.csv_missing_columns",
                             "header",
                             missing=', '.join(missing),
                             csv_columns=', '.join(CSV_COLUMNS))
     unknown = [h for h in header if h not in CSV_COLUMNS]
     if unknown:
-        raise InputError.of("catalog.unknown_csv_column",
+        raise InputError.of("catalog.csv_unknown_columns",
                             "header",
                             unknown=', '.join(unknown),
                             csv_columns=', '.join(CSV_COLUMNS))
@@ -274,10 +274,10 @@ def read_csv(text: str, name: str = "csv") -> Catalog:
             values[key] = v
         else:
             if not (0.0 <= values["ra_deg"] < 360.0):
-                problems.append(Problem.of("catalog.must_0_360", f"row {rowno}.ra_deg"))
+                problems.append(Problem.of("catalog.ra_range", f"row {rowno}.ra_deg"))
                 continue
             if not (-90.0 <= values["dec_deg"] <= 90.0):
-                problems.append(Problem.of("catalog.must_90_90", f"row {rowno}.dec_deg"))
+                problems.append(Problem.of("catalog.dec_range", f"row {rowno}.dec_deg"))
                 continue
             implausible = astrometry_problems(
                 values["pmra_cosdec_masyr"], values["pmdec_masyr"], values["parallax_mas"],
@@ -295,7 +295,7 @@ def read_csv(text: str, name: str = "csv") -> Catalog:
     if problems:
         raise InputError.collect(problems)
     if not cols["hip"]:
-        raise InputError.of("catalog.csv_holds_no", "file")
+        raise InputError.of("catalog.csv_empty", "file")
     cat = _from_columns(name, cols, angles_in_rad=False, labels=labels)
     cat.description = f"imported CSV catalog {name!r}"
     return cat

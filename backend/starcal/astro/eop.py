@@ -153,9 +153,9 @@ def read_iers_file(path: Path) -> iers.IERS_A:
     except FileNotFoundError as exc:
         raise InputError.of("eop.no_such_file", "FILE", path=path) from exc
     except Exception as exc:  # astropy raises a variety of parse errors
-        raise InputError.of("eop.not_iers_finals2000a", "FILE", path=path, exc=exc) from exc
+        raise InputError.of("eop.not_finals", "FILE", path=path, exc=exc) from exc
     if len(table) == 0:
-        raise InputError.of("eop.holds_no_earth", "FILE", path=path)
+        raise InputError.of("eop.no_rows", "FILE", path=path)
     return table
 
 

@@ -55,7 +55,7 @@ class _Flags:
     def check(self, flag: str, line_no: int) -> bool:
         if flag not in ("I", "P"):
             raise _refuse(line_no,
-                          "eop_checks.line_flag_must",
+                          "eop_checks.flag",
                           "content",
                           what=self.what,
                           value=flag.strip() or 'blank')
@@ -63,7 +63,7 @@ class _Flags:
             self.predicted_since = line_no
         if flag == "I" and self.predicted_since is not None:
             raise _refuse(line_no,
-                          "eop_checks.line_measured_value",
+                          "eop_checks.measured_after_predicted",
                           "content",
                           what=self.what,
                           predicted_since=self.predicted_since)
@@ -90,14 +90,14 @@ def check_finals(text: str, field: str = "content") -> EopFileSummary:
             xp, yp, dut1 = _number(line[18:27]), _number(line[37:46]), _number(line[58:68])
             xp_b, yp_b, dut1_b = _number(line[134:144]), _number(line[144:154]), _number(line[154:165])
         except ValueError:
-            raise InputError.of("eop_checks.line_not_finals2000a", field, line_no=line_no) from None
+            raise InputError.of("eop_checks.not_a_row", field, line_no=line_no) from None
         if mjd is None or math.isnan(mjd):
-            raise _refuse(line_no, "eop_checks.line_no_mjd", field)
+            raise _refuse(line_no, "eop_checks.no_mjd", field)
         if prev is not None and mjd <= prev:
-            raise _refuse(line_no, "eop_checks.line_mjd_does", field, mjd=mjd, prev=prev)
+            raise _refuse(line_no, "eop_checks.mjd_order", field, mjd=mjd, prev=prev)
         if prev is not None and mjd - prev > MAX_GAP_DAYS:
             raise _refuse(line_no,
-                          "eop_checks.line_days_between",
+                          "eop_checks.gap",
                           field,
                           value=mjd - prev,
                           prev=prev,
@@ -111,13 +111,13 @@ def check_finals(text: str, field: str = "content") -> EopFileSummary:
             values_ended_at = values_ended_at or line_no
             continue
         if values_ended_at is not None:
-            raise _refuse(line_no, "eop_checks.line_values_again", field, values_ended_at=values_ended_at)
+            raise _refuse(line_no, "eop_checks.values_after_gap", field, values_ended_at=values_ended_at)
         if xp is not None or yp is not None:
             pm_flags.check(line[16:17], line_no)
             for name, v in (("x", xp), ("y", yp)):
                 if v is None or not abs(v) < MAX_POLE_ARCSEC:
                     raise _refuse(line_no,
-                                  "eop_checks.line_polar_motion",
+                                  "eop_checks.polar_motion_range",
                                   field,
                                   name=name,
                                   v=v,
@@ -126,18 +126,18 @@ def check_finals(text: str, field: str = "content") -> EopFileSummary:
             if ut_flags.check(line[57:58], line_no):
                 last_measured = mjd
             if not abs(dut1) < MAX_DUT1_S:
-                raise _refuse(line_no, "eop_checks.line_ut1_utc", field, dut1=dut1, max_dut1_s=MAX_DUT1_S)
+                raise _refuse(line_no, "eop_checks.dut1_range", field, dut1=dut1, max_dut1_s=MAX_DUT1_S)
         for name, v, limit, unit in (("Bulletin B x", xp_b, MAX_POLE_ARCSEC, "arcsec"),
                                      ("Bulletin B y", yp_b, MAX_POLE_ARCSEC, "arcsec"),
                                      ("Bulletin B UT1-UTC", dut1_b, MAX_DUT1_S, "s")):
             if v is not None and not abs(v) < limit:
                 raise _refuse(line_no,
-                              "eop_checks.line_must_under",
+                              "eop_checks.bulletin_b_range",
                               field,
                               name=name,
                               v=v,
                               unit=unit,
                               limit=limit)
     if first is None or prev is None:
-        raise InputError.of("eop_checks.file_holds_no", field)
+        raise InputError.of("eop_checks.no_rows", field)
     return EopFileSummary(n, first, prev, last_measured)

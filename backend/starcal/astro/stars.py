@@ -64,7 +64,7 @@ def resolve_targets(
     if problems:
         raise InputError.collect(problems)
     if not found:
-        raise InputError.of("stars.no_targets_given", field.format(i=0))
+        raise InputError.of("stars.no_targets", field.format(i=0))
     return _concat(found).take(index)
 
 
@@ -82,7 +82,7 @@ def _resolve_one(
         return None
     star = star_by_hip(hip, catalog)
     if star is None:
-        problems.append(Problem.of("stars.hip_not_catalog", where, hip=hip, name=name, name_2=cat.name))
+        problems.append(Problem.of("stars.not_in_catalog", where, hip=hip, name=name, name_2=cat.name))
     return star
 
 

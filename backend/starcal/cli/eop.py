@@ -125,7 +125,7 @@ def run_activate(args: argparse.Namespace) -> int:
         with database.session() as s:
             row = s.get(m.EopUpload, args.upload_id)
             if row is None:
-                raise InputError.of("eop.no_eop_upload", "UPLOAD_ID", upload_id=args.upload_id)
+                raise InputError.of("eop.no_upload", "UPLOAD_ID", upload_id=args.upload_id)
             eop_store.activate(s, _CLI, row)
             s.flush()
             out = _report(row)

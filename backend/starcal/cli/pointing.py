@@ -95,7 +95,7 @@ def _read(name: str, what: str = "FILE") -> str:
     try:
         return path.read_text(encoding="utf-8")
     except UnicodeDecodeError:
-        raise InputError.of("pointing.not_utf_8", what, path=path) from None
+        raise InputError.of("pointing.not_utf8", what, path=path) from None
 
 
 def fit_text(text: str, args: argparse.Namespace) -> dict:
@@ -156,7 +156,7 @@ def run_correct(args: argparse.Namespace) -> int:
     try:
         model = json.loads(_read(str(args.model), "--model"))
     except json.JSONDecodeError as exc:
-        raise InputError.of("pointing.not_valid_json", "--model", msg=exc.msg, lineno=exc.lineno) from None
+        raise InputError.of("pointing.json_syntax", "--model", msg=exc.msg, lineno=exc.lineno) from None
     if isinstance(model, dict) and isinstance(model.get("terms"), dict):
         model = model["terms"]
     doc = correct_document(loads(_read(args.file)), model)

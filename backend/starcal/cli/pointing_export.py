@@ -32,9 +32,9 @@ def from_server(server: str, session_id: int) -> str:
 
     key = os.environ.get("STARCAL_API_KEY", "").strip()
     if not key:
-        raise InputError.of("pointing_export.set_starcal_api", "STARCAL_API_KEY")
+        raise InputError.of("pointing_export.no_key", "STARCAL_API_KEY")
     if not server.startswith(("http://", "https://")):
-        raise InputError.of("pointing_export.give_server_s", "--server", server=server)
+        raise InputError.of("pointing_export.server_url", "--server", server=server)
     with StationClient(server, key) as client:
         try:
             return client.request("GET", f"/api/v1/exports/sessions/{session_id}.tpoint").text
@@ -44,7 +44,7 @@ def from_server(server: str, session_id: int) -> str:
                                                  message=d.get("message"), status=exc.status)
                                       for d in exc.detail]) from None
         except Unreachable as exc:
-            raise InputError.of("pointing_export.server_unreachable", "--server", exc=exc) from None
+            raise InputError.of("pointing_export.unreachable", "--server", exc=exc) from None
 
 
 def from_database(session_id: int) -> str:
@@ -66,7 +66,7 @@ def from_database(session_id: int) -> str:
         with database.session() as db:
             s = db.get(m.ObservationSession, session_id)
             if s is None:
-                raise InputError.of("pointing_export.no_session_database", "SESSION", session_id=session_id)
+                raise InputError.of("pointing_export.no_session", "SESSION", session_id=session_id)
             raw = sessions.session_document(db, s, sightings.list_sightings(db, s.id))
             row = db.get(m.StarCatalog, s.catalog_id) if s.catalog_id is not None else None
             catalog = catalogs.catalog_from_db(db, row.id) if row is not None and not row.is_default else None
@@ -77,7 +77,7 @@ def from_database(session_id: int) -> str:
                        else settings.eop_dir)
             caption = f"StarCal session {s.id}" + (f" {s.title}" if s.title else "")
     except SQLAlchemyError as exc:
-        raise InputError.of("pointing_export.cannot_read_database", "SESSION",
+        raise InputError.of("pointing_export.database", "SESSION",
                             name=type(exc).__name__) from None
     finally:
         database.dispose()
@@ -90,7 +90,7 @@ def from_database(session_id: int) -> str:
 
 def run_export(args: argparse.Namespace) -> int:
     if args.session < 1:
-        raise InputError.of("pointing_export.session_ids_start", "SESSION")
+        raise InputError.of("pointing_export.session_id", "SESSION")
     text = from_server(args.server, args.session) if args.server else from_database(args.session)
     if args.output is None:
         sys.stdout.write(text)

@@ -44,13 +44,13 @@ def register(sub) -> None:
 def _key() -> str:
     key = os.environ.get(ENV_KEY, "").strip()
     if not key:
-        raise InputError.of("push.set_station_key", ENV_KEY, env_key=ENV_KEY)
+        raise InputError.of("push.no_key", ENV_KEY, env_key=ENV_KEY)
     return key
 
 
 def _server(url: str) -> str:
     if not url.startswith(("http://", "https://")):
-        raise InputError.of("push.give_server_s", "--server", url=url)
+        raise InputError.of("push.server_url", "--server", url=url)
     return url
 
 
@@ -71,7 +71,7 @@ def _file_sightings(path: Path, args: argparse.Namespace) -> tuple[dict, list[di
     try:
         text = data.decode("utf-8")
     except UnicodeDecodeError:
-        raise InputError.of("push.neither_utf_8", "FILE", path=path) from None
+        raise InputError.of("push.not_json", "FILE", path=path) from None
     doc = loads(text)  # every bad field named, exit 2
     raw = json.loads(text)  # valid now: the sightings are sent exactly as written
     digest = hashlib.sha256(data).hexdigest()
@@ -86,9 +86,9 @@ def run(args: argparse.Namespace) -> int:
     from . import emit
 
     if not 1 <= args.batch <= MAX_BATCH:
-        raise InputError.of("push.give_1_sightings", "--batch", max_batch=MAX_BATCH)
+        raise InputError.of("push.batch", "--batch", max_batch=MAX_BATCH)
     if args.attempts < 1:
-        raise InputError.of("push.give_least_1", "--attempts")
+        raise InputError.of("push.attempts", "--attempts")
     path = Path(args.file)
     if not path.is_file():
         raise InputError.of("eop.no_such_file", "FILE", path=path)
@@ -97,11 +97,11 @@ def run(args: argparse.Namespace) -> int:
     try:
         if is_spool_file(path):
             if args.session is not None or args.create_session or args.spool is not None:
-                raise InputError.of("push.spool_keeps_each", "FILE")
+                raise InputError.of("push.spool_session", "FILE")
             spool = _open_spool(path, "FILE")
         else:
             if (args.session is None) == (not args.create_session):
-                raise InputError.of("push.give_session_id", "--session")
+                raise InputError.of("push.session_needed", "--session")
             doc, rows = _file_sightings(path, args)
             session_id = args.session
             if args.create_session:
@@ -124,7 +124,7 @@ def run(args: argparse.Namespace) -> int:
             except Refused as exc:
                 err = _refused(exc, "sightings")
                 if out.get("created_session"):
-                    err.problems.append(Problem.of("push.session_was_created",
+                    err.problems.append(Problem.of("push.created_empty",
                                                    "--create-session",
                                                    session_id=out['session_id']))
                 raise err from None

@@ -39,7 +39,7 @@ def parse_options(items: list[str]) -> dict:
         key, sep, value = item.partition("=")
         key = key.strip()
         if not sep or not _KEY.match(key):
-            raise InputError.of("reduce.give_key_value", "--option", item=item)
+            raise InputError.of("reduce.option_syntax", "--option", item=item)
         try:
             out[key] = json.loads(value)
         except json.JSONDecodeError:

@@ -50,8 +50,8 @@ def check_port_free(host: str, port: int) -> None:
             s.bind((host, port))
         except OSError as exc:
             if exc.errno == errno.EADDRINUSE:
-                raise InputError.of("serve.port_already_use", "--port", port=port, host=host) from None
-            raise InputError.of("serve.cannot_listen",
+                raise InputError.of("serve.port_in_use", "--port", port=port, host=host) from None
+            raise InputError.of("serve.listen",
                                 "--host",
                                 host=host,
                                 port=port,
@@ -134,7 +134,7 @@ def run(args: argparse.Namespace) -> int:
     settings.data_dir.mkdir(parents=True, exist_ok=True)
     database = Database(settings.effective_database_url)
     if args.no_migrate and args.migrate_only:
-        raise InputError.of("serve.migrate_only_no", "--no-migrate")
+        raise InputError.of("serve.migrate_flags", "--no-migrate")
     result = bootstrap(database, admin_password=settings.admin_password,
                        catalog_max_mag=settings.catalog_max_mag, migrate=not args.no_migrate)
     if result.catalog_loaded:

@@ -67,7 +67,7 @@ def _password(args: argparse.Namespace) -> tuple[str, bool]:
         if first != getpass.getpass("again: "):
             from ..errors import InputError
 
-            raise InputError.of("user.two_passwords_differ", "password")
+            raise InputError.of("user.passwords_differ", "password")
         return first, False
     return generate_password(), True
 
@@ -99,7 +99,7 @@ def run_create(args: argparse.Namespace) -> int:
     try:
         with db.session() as s:
             if users.get_user_by_name(s, args.username) is not None:
-                raise InputError.of("user.user_exists_use", "username", username=args.username)
+                raise InputError.of("user.exists", "username", username=args.username)
             user = users.create_user(s, _Cli(), args.username, password, args.role, args.full_name)
             s.flush()
             out = _row(user)
@@ -118,7 +118,7 @@ def run_passwd(args: argparse.Namespace) -> int:
         with db.session() as s:
             user = users.get_user_by_name(s, args.username)
             if user is None:
-                raise InputError.of("user.no_user_see", "username", username=args.username)
+                raise InputError.of("user.no_such_user", "username", username=args.username)
             password, generated = _password(args)
             accounts.check_new_credentials(None, password)
             accounts.update_user(s, _Cli(), user, {"password": password})

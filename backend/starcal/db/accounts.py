@@ -91,8 +91,8 @@ USERNAME_PATTERN = re.compile(r"[A-Za-z0-9_.@-]{1,64}")
 def check_new_credentials(username: str | None, password: str | None) -> None:
     """The rules the API's schemas state, for callers without them (the CLI)."""
     if username is not None and not USERNAME_PATTERN.fullmatch(username):
-        raise InputError.of("accounts.1_64_letters", "username")
+        raise InputError.of("accounts.username_chars", "username")
     if password is not None and not MIN_PASSWORD_LENGTH <= len(password) <= 200:
-        raise InputError.of("accounts.password_200_characters",
+        raise InputError.of("accounts.password_length",
                             "password",
                             min_password_length=MIN_PASSWORD_LENGTH)

@@ -32,7 +32,7 @@ PGDUMP_MAGIC = b"PGDMP"
 def backup(url: str, target: Path) -> str:
     """Write a backup of the database at ``url`` to ``target``; returns the format used."""
     if target.exists():
-        raise InputError.of("backup.exists_choose_new", "FILE", target=target)
+        raise InputError.of("backup.target_exists", "FILE", target=target)
     if not target.parent.is_dir():
         raise InputError.of("backup.no_such_directory", "FILE", parent=target.parent)
     tmp = target.with_name(f".{target.name}.{os.getpid()}.partial")
@@ -78,7 +78,7 @@ def restore(url: str, source: Path) -> str:
 
 def _sqlite_path(u: URL) -> Path:
     if not u.database or u.database == ":memory:":
-        raise InputError.of("backup.memory_sqlite_database", "database_url")
+        raise InputError.of("backup.memory", "database_url")
     return Path(u.database)
 
 
@@ -99,7 +99,7 @@ def _check_sqlite_backup(source: Path) -> None:
     finally:
         con.close()
     if "alembic_version" not in names or "sessions" not in names:
-        raise InputError.of("backup.sqlite_file_but", "FILE", source=source)
+        raise InputError.of("backup.not_starcal", "FILE", source=source)
 
 
 def _pg_args(u: URL, dbname_flag: bool = False) -> list[str]:
@@ -125,7 +125,7 @@ def _schema_args(u: URL) -> list[str]:
 
 def _run(cmd: list[str], u: URL) -> None:
     if shutil.which(cmd[0]) is None:
-        raise InputError.of("backup.not_installed_install", "database_url", cmd=cmd[0])
+        raise InputError.of("backup.tool_missing", "database_url", cmd=cmd[0])
     env = dict(os.environ)
     if u.password:
         env["PGPASSWORD"] = u.password

@@ -86,18 +86,18 @@ def plan_arc_length(
     problems: list[Problem] = []
     check_site(site, problems)
     if not (0.0 <= o.min_elevation_deg < o.max_elevation_deg <= 89.0):
-        problems.append(Problem.of("arc_length.band_needs_0", "min_elevation_deg"))
+        problems.append(Problem.of("arc_length.plan_band", "min_elevation_deg"))
     if not (1 <= o.n_stars <= 60):
-        problems.append(Problem.of("arc_length.choose_between_1", "n_stars"))
+        problems.append(Problem.of("arc_length.plan_n_stars", "n_stars"))
     if not (60.0 <= o.window_s <= 6 * 3600.0):
-        problems.append(Problem.of("arc_length.window_must_between", "window_s"))
+        problems.append(Problem.of("arc_length.plan_window", "window_s"))
     if problems:
         raise InputError.collect(problems)
     cat = catalog if catalog is not None else default_catalog()
     start = Time(start_utc, scale="utc")
     pol = cat.index_of_hip(POLARIS_HIP)
     if pol is None:
-        raise InputError.of("arc_length.catalog_holds_no", "catalog")
+        raise InputError.of("arc_length.no_polaris_in_catalog", "catalog")
     # the bright-star table's stars ride on the candidates' grid (its window samples)
     cand = bright(cat, max(o.max_mag, BRIGHT_MAX_MAG) if o.bright_table else o.max_mag)
     cand = cand[cand != pol]

@@ -22,11 +22,11 @@ _UNIX_EPOCH = datetime(1970, 1, 1)
 def check_site(site: Site, problems: list[Problem]) -> None:
     """Append a :class:`Problem` per site coordinate out of its range."""
     if not (-90.0 <= site.latitude_deg <= 90.0) or not np.isfinite(site.latitude_deg):
-        problems.append(Problem.of("planning.must_number_within", "site.latitude_deg"))
+        problems.append(Problem.of("planning.latitude", "site.latitude_deg"))
     if not (-180.0 <= site.longitude_deg <= 360.0) or not np.isfinite(site.longitude_deg):
-        problems.append(Problem.of("planning.must_number_within_2", "site.longitude_deg"))
+        problems.append(Problem.of("planning.longitude", "site.longitude_deg"))
     if not (-500.0 <= site.height_m <= 9000.0) or not np.isfinite(site.height_m):
-        problems.append(Problem.of("planning.must_within_500", "site.height_m"))
+        problems.append(Problem.of("planning.height", "site.height_m"))
 
 
 def site_dict(site: Site) -> dict:

@@ -45,11 +45,11 @@ def plan_equal_altitude(
     problems: list[Problem] = []
     check_site(site, problems)
     if not (10.0 <= o.altitude_deg <= 80.0):
-        problems.append(Problem.of("equal_altitude.choose_altitude_between", "altitude_deg"))
+        problems.append(Problem.of("equal_altitude.plan_altitude", "altitude_deg"))
     if not (3 <= o.n_stars <= 40):
-        problems.append(Problem.of("equal_altitude.choose_between_3", "n_stars"))
+        problems.append(Problem.of("equal_altitude.plan_n_stars", "n_stars"))
     if not (600.0 <= o.window_s <= 4 * 3600.0):
-        problems.append(Problem.of("equal_altitude.window_must_between", "window_s"))
+        problems.append(Problem.of("equal_altitude.plan_window", "window_s"))
     if problems:
         raise InputError.collect(problems)
     cat = catalog if catalog is not None else default_catalog()

@@ -84,7 +84,7 @@ def _number(opts: dict, name: str, minimum: float) -> float:
     value = opts[name]
     if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value) \
             or value < minimum:
-        raise InputError.of("arc_length.must_number_seconds", f"options.{name}", minimum=minimum)
+        raise InputError.of("arc_length.seconds_min", f"options.{name}", minimum=minimum)
     return float(value)
 
 
@@ -94,9 +94,9 @@ def options_of(doc: Document) -> tuple[dict, list[str]]:
     warnings = [f"option {k!r} is not an arc_length option and was ignored"
                 for k in doc.options if k not in OPTION_DEFAULTS and k not in low_elevation.OPTIONS]
     if opts["mode"] not in (None, *MODES):
-        raise InputError.of("arc_length.unknown_mode_use", "options.mode", mode=opts['mode'])
+        raise InputError.of("arc_length.unknown_mode", "options.mode", mode=opts['mode'])
     if opts["pairing"] not in PAIRINGS:
-        raise InputError.of("arc_length.unknown_pairing_use",
+        raise InputError.of("arc_length.unknown_pairing",
                             "options.pairing",
                             pairing=opts['pairing'],
                             pairings=', '.join(PAIRINGS))
@@ -107,10 +107,10 @@ def options_of(doc: Document) -> tuple[dict, list[str]]:
         raise InputError.of("type.bool", "options.reject_outliers")
     value = opts["reject_sigma"]
     if isinstance(value, bool) or not isinstance(value, int | float) or not 2.0 <= value <= 100.0:
-        raise InputError.of("arc_length.must_number_from", "options.reject_sigma")
+        raise InputError.of("arc_length.reject_sigma", "options.reject_sigma")
     opts["reject_sigma"] = float(value)
     if not isinstance(opts["reference_target"], str) or not opts["reference_target"].strip():
-        raise InputError.of("arc_length.give_reference_star", "options.reference_target")
+        raise InputError.of("arc_length.reference_target", "options.reference_target")
     if opts["fit_pointing_terms"] is not None:
         opts["fit_pointing_terms"] = _fit_terms(opts["fit_pointing_terms"])
     return opts, warnings
@@ -122,7 +122,7 @@ def _fit_terms(value) -> list[str]:
     if isinstance(value, str):
         value = value.split(",")
     if not isinstance(value, list | tuple) or not all(isinstance(t, str) for t in value):
-        raise InputError.of("arc_length.give_list_term", field)
+        raise InputError.of("arc_length.terms_list", field)
     from .pointing_model import check_terms
 
     try:
@@ -138,7 +138,7 @@ def _epoch(opts: dict) -> Time:
     except ValueError:
         when = None
     if value is None or when is None or when.tzinfo is None:
-        raise InputError.of("arc_length.classic_mode_without", "options.epoch_utc")
+        raise InputError.of("arc_length.classic_needs_epoch", "options.epoch_utc")
     return Time(when.astimezone(UTC).replace(tzinfo=None), scale="utc")
 
 
@@ -209,7 +209,7 @@ class _Night:
             span = float(np.ptp(self.t_s[pos])) if self.has_time else 0.0
             if span > MAX_BURST_SPAN_S:
                 last = int(pos[int(np.argmax(self.t_s[pos]))])
-                raise InputError.of("arc_length.burst_spans_s",
+                raise InputError.of("arc_length.burst_span",
                                     f"sightings[{int(self.doc_index[last])}].burst",
                                     label=label,
                                     span=span,
@@ -400,7 +400,7 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
                  ctx.effective_catalog, site if mode == "compensated" else None, eop_override(doc),
                  ctx.eop_dir)
     if not scr.kept.any():
-        raise InputError.of("arc_length.every_pair_was", "sightings")
+        raise InputError.of("arc_length.all_pairs_rejected", "sightings")
     pairs = subset(every, scr.kept)
     ev = evaluate(night, units, pairs, mode)
     rows = pair_rows(night, units, pairs, ev)
@@ -562,7 +562,7 @@ def _faces(night: _Night, mode: str, ev_combined: dict, n: int, bad_doc: set[int
                                night.opts["bracket_max_s"], _unit_field(night, units))
             pairs = _without(night, units, pairs, bad_doc)
             if not len(pairs):
-                raise InputError.of("arc_length.every_pair_face", "sightings")
+                raise InputError.of("arc_length.face_all_rejected", "sightings")
         except InputError as exc:
             out[face] = {"pointing_error_arcsec": None, "sigma_arcsec": None, "n_pairs": 0,
                          "note": str(exc)}

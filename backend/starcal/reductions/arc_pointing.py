@@ -302,7 +302,7 @@ def fit_pairs(pairs: Sequence[Mapping], terms: Iterable[str], *, clip_sigma: flo
             [p["polaris_azimuth_deg"], p["polaris_elevation_deg"], p["star_azimuth_deg"],
              p["star_elevation_deg"]] for p in pairs]).T
     except KeyError as exc:
-        raise InputError.of("arc_pointing.pairs_lack_use", "pairs", args=exc.args[0]) from None
+        raise InputError.of("arc_pointing.pairs_lack_columns", "pairs", args=exc.args[0]) from None
     y = [p["d_minus_k_arcsec"] for p in pairs]
     return fit_arc_terms(p_az, p_el, s_az, s_el, y, terms,
                          polaris_face=np.array([_face_sign(p.get("polaris_face")) for p in pairs]),

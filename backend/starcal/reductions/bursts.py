@@ -61,13 +61,13 @@ def screen(labels: list[str], targets: list[str], az_deg: np.ndarray, el_deg: np
     first[g[::-1]] = np.arange(len(g))[::-1]
     for i in range(len(g)):
         if targets[i] != targets[first[g[i]]]:
-            raise InputError.of("bursts.burst_mixes_burst",
+            raise InputError.of("bursts.mixed_targets",
                                 f"sightings[{sightings[i]}].burst",
                                 names=names[g[i]],
                                 targets=targets[first[g[i]]],
                                 targets_2=targets[i])
         if faces is not None and faces[i] != faces[first[g[i]]]:
-            raise InputError.of("bursts.burst_mixes_face",
+            raise InputError.of("bursts.mixed_faces",
                                 f"sightings[{sightings[i]}].face",
                                 names=names[g[i]],
                                 faces=faces[first[g[i]]],

@@ -105,7 +105,7 @@ def times_of(rows: list[SightingIn], index: np.ndarray, required: bool) -> Time 
     missing = [int(i) for i, s in zip(index, rows, strict=True) if s.utc is None]
     if missing and required:
         raise InputError.collect(
-            [Problem.of("reductions.required_method_give", f"sightings[{i}].utc")
+            [Problem.of("reductions.utc_required", f"sightings[{i}].utc")
              for i in missing]
         )
     if missing:
@@ -133,7 +133,7 @@ def prepare(
         [i for i, s in enumerate(doc.sightings) if include_excluded or not s.excluded], dtype=int
     )
     if index.size == 0:
-        raise InputError.of("reductions.every_sighting_excluded", "sightings")
+        raise InputError.of("reductions.all_excluded", "sightings")
     rows = [doc.sightings[i] for i in index]
     bursts = None
     if any(s.burst is not None for s in rows):  # frame bursts: outlying frames rejected first

@@ -82,5 +82,5 @@ def site_coordinates(site: SiteIn | None) -> SiteCoordinates:
     xi, eta = site.deflection_xi_arcsec, site.deflection_eta_arcsec
     if (xi is None) != (eta is None):
         missing = "site.deflection_eta_arcsec" if eta is None else "site.deflection_xi_arcsec"
-        raise InputError.of("deflection.give_both_components", missing)
+        raise InputError.of("deflection.both_components", missing)
     return SiteCoordinates(xi, eta)

@@ -96,7 +96,7 @@ def build_units(
         ):
             if abs(wrap_pi(az_rad[j] - az_rad[i])) > MAX_FACE_DISAGREEMENT_RAD:
                 r = i if faces[i] == "R" else j
-                problems.append(Problem.of("faces.face_right_azimuth",
+                problems.append(Problem.of("faces.face_right_azimuth_off",
                                            f"sightings[{int(doc_index[r])}].azimuth_deg",
                                            wrap_pi=np.degrees(abs(wrap_pi(az_rad[j] - az_rad[i])))))
             first.append(i)

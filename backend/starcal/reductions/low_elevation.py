@@ -41,7 +41,7 @@ def settings(doc: Document) -> tuple[RefractionModel, ElevationLimits]:
     problems = []
     name = opts.get("refraction_model", DEFAULT_MODEL)
     if name not in MODELS:
-        problems.append(Problem.of("low_elevation.unknown_model_use",
+        problems.append(Problem.of("low_elevation.unknown_model",
                                    "options.refraction_model",
                                    name=name,
                                    models=' or '.join(repr(m) for m in MODELS)))
@@ -50,7 +50,7 @@ def settings(doc: Document) -> tuple[RefractionModel, ElevationLimits]:
     def degrees(key: str, default: float) -> float:
         v = opts.get(key, default)
         if isinstance(v, bool) or not isinstance(v, int | float) or not 0.0 <= v <= 90.0:
-            problems.append(Problem.of("low_elevation.must_number_degrees", f"options.{key}"))
+            problems.append(Problem.of("low_elevation.degrees", f"options.{key}"))
             return default
         return float(v)
 
@@ -85,7 +85,7 @@ def refused(model, limits, fields: list[str], elevation_obs_rad, meteo) -> list[
         return []
     unc = uncertainty_arcsec(model, elevation_obs_rad, meteo, low)
     return [
-        Problem.of("low_elevation.below_minimum_elevation",
+        Problem.of("low_elevation.below_minimum",
                    f"{fields[k]}.elevation_deg",
                    el_deg=el_deg[k],
                    min_elevation_deg=limits.min_elevation_deg,

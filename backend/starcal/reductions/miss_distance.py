@@ -20,7 +20,7 @@ def _camera(doc: Document, index: np.ndarray, has: np.ndarray) -> CameraIn:
     """The document's camera block, which readings with a miss distance need."""
     if doc.camera is None:
         first = int(index[np.flatnonzero(has)[0]])
-        raise InputError.of("miss_distance.sightings_others_carry",
+        raise InputError.of("miss_distance.needs_camera",
                             "camera",
                             first=first,
                             value=int(has.sum()) - 1)
@@ -36,7 +36,7 @@ def _offsets_arcsec(cam: CameraIn, rows: list[SightingIn], index: np.ndarray,
     for k, (i, s) in enumerate(zip(index, rows, strict=True)):
         if s.miss_x_px is not None and s.miss_y_px is not None:  # given together (exchange)
             if cam.plate_scale_arcsec_per_px is None:
-                problems.append(Problem.of("miss_distance.miss_distance_pixels",
+                problems.append(Problem.of("miss_distance.needs_plate_scale",
                                            f"sightings[{i}].miss_x_px"))
                 continue
             x[k], y[k], unit = (s.miss_x_px * cam.plate_scale_arcsec_per_px,
@@ -48,7 +48,7 @@ def _offsets_arcsec(cam: CameraIn, rows: list[SightingIn], index: np.ndarray,
         for axis, v in (("x", x[k]), ("y", y[k])):
             fov = getattr(cam, f"field_of_view_{axis}_arcsec")
             if fov is not None and abs(v) > fov / 2:
-                problems.append(Problem.of("miss_distance.beyond_field_view",
+                problems.append(Problem.of("miss_distance.beyond_field",
                                            f"sightings[{i}].miss_{axis}_{unit}",
                                            v=v,
                                            value=fov / 2,

@@ -48,7 +48,7 @@ def _weight(units: Units, b: int, a: int, s: int) -> float:
 def pair_units(units: Units, pairing: str, bracket_max_s: float, doc_field) -> Pairs:
     """Pairs of (star unit, Polaris unit[s]); ``doc_field(unit)`` names a unit's sighting."""
     if pairing not in PAIRINGS:
-        raise InputError.of("arc_length.unknown_pairing_use",
+        raise InputError.of("arc_length.unknown_pairing",
                             "options.pairing",
                             pairing=pairing,
                             pairings=', '.join(PAIRINGS))
@@ -57,7 +57,7 @@ def pair_units(units: Units, pairing: str, bracket_max_s: float, doc_field) -> P
     stars = np.flatnonzero(~units.is_ref)
     if refs.size == 0 or stars.size == 0:
         what = "Polaris" if refs.size == 0 else "star (other than Polaris)"
-        raise InputError.of("pairing.no_polaris_star", "sightings", what=what)
+        raise InputError.of("pairing.no_pair", "sightings", what=what)
     by_label: dict[str, list[int]] = {}
     for r in refs:
         ref_label = units.pair_label[r]
@@ -85,7 +85,7 @@ def pair_units(units: Units, pairing: str, bracket_max_s: float, doc_field) -> P
         if label is not None and pairing in ("auto", "explicit"):
             mates = by_label.get(label, [])
             if not mates or len(mates) > 2:
-                problems.append(Problem.of("pairing.pair_label_matches",
+                problems.append(Problem.of("pairing.label_ambiguous",
                                            f"{doc_field(s)}.pair",
                                            label=label,
                                            n_mates=len(mates)))
@@ -97,7 +97,7 @@ def pair_units(units: Units, pairing: str, bracket_max_s: float, doc_field) -> P
             out_k.append("explicit" if a == b else "explicit_bracketed")
             continue
         if pairing == "explicit":
-            problems.append(Problem.of("pairing.pairing_explicit_needs", f"{doc_field(s)}.pair"))
+            problems.append(Problem.of("pairing.label_missing", f"{doc_field(s)}.pair"))
             continue
         b, a = int(prev_ref[s]), int(next_ref[s])
         span = units.t_s[a] - units.t_s[b] if a >= 0 and b >= 0 else np.inf

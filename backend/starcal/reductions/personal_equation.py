@@ -22,11 +22,11 @@ from ..standards.months import months_between
 def _epoch(report: dict, field: str) -> datetime:
     value = report.get("epoch_utc") or report.get("last_utc")
     if not isinstance(value, str):
-        raise InputError.of("personal_equation.report_no_epoch", field)
+        raise InputError.of("personal_equation.no_epoch", field)
     try:
         return datetime.fromisoformat(value.replace("Z", "+00:00"))
     except ValueError:
-        raise InputError.of("personal_equation.epoch_utc_not", field, value=value) from None
+        raise InputError.of("personal_equation.epoch_format", field, value=value) from None
 
 
 def _calibration(report: dict, field: str) -> dict:
@@ -34,7 +34,7 @@ def _calibration(report: dict, field: str) -> dict:
         raise InputError.of("personal_equation.not_equal_altitude", field)
     pe = report.get("personal_equation_s")
     if not isinstance(pe, int | float) or isinstance(pe, bool):
-        raise InputError.of("personal_equation.report_no_personal", field)
+        raise InputError.of("personal_equation.no_personal_equation", field)
     sigma = report.get("sigma_personal_equation_s", report.get("sigma_longitude_s"))
     return {
         "personal_equation_s": float(pe),
@@ -66,7 +66,7 @@ def combine(
     a = _calibration(pre, "PRE")
     b = _calibration(post, "POST")
     if b["_epoch"] < a["_epoch"]:
-        raise InputError.of("personal_equation.post_older_than",
+        raise InputError.of("personal_equation.post_before_pre",
                             "POST",
                             epoch_utc=b['epoch_utc'],
                             epoch_utc_2=a['epoch_utc'])

@@ -73,11 +73,11 @@ def check_terms(terms: Iterable[str]) -> tuple[str, ...]:
         if not name:
             continue
         if name not in TERMS:
-            raise InputError.of("pointing_model.unknown_term_starcal", "terms", t=t, terms=', '.join(TERMS))
+            raise InputError.of("pointing_model.unknown_term", "terms", t=t, terms=', '.join(TERMS))
         if name not in names:
             names.append(name)
     if not names:
-        raise InputError.of("pointing_model.no_terms_fit", "terms", terms=', '.join(TERMS))
+        raise InputError.of("pointing_model.no_terms", "terms", terms=', '.join(TERMS))
     for pair, why in IDENTICAL.items():
         if pair <= set(names):
             raise InputError.of(why, "terms")
@@ -111,7 +111,7 @@ def term_offsets(name: str, azimuth_rad, elevation_rad) -> tuple[np.ndarray, np.
     elif name == "HECE":
         da_tp, de = zero, np.cos(e) + zero
     else:
-        raise InputError.of("pointing_model.unknown_term_starcal_2",
+        raise InputError.of("pointing_model.unknown_term_name",
                             "terms",
                             name=name,
                             terms=', '.join(TERMS))
@@ -181,7 +181,7 @@ class PointingData:
             self.observed_azimuth_rad, self.observed_elevation_rad, self.raw_azimuth_rad,
             self.raw_elevation_rad)]
         if len({a.shape for a in arrs}) != 1 or arrs[0].ndim != 1:
-            raise InputError.of("pointing_model.observed_raw_azimuth", "points")
+            raise InputError.of("pointing_model.lengths_differ", "points")
         (self.observed_azimuth_rad, self.observed_elevation_rad, self.raw_azimuth_rad,
          self.raw_elevation_rad) = arrs
         if not self.labels:
@@ -378,24 +378,24 @@ def fit(
     for given, v in (fixed or {}).items():
         (key,) = check_terms([given])
         if key in names:
-            raise InputError.of("pointing_model.both_fitted_fixed", f"fixed.{given}", key=key)
+            raise InputError.of("pointing_model.fitted_and_fixed", f"fixed.{given}", key=key)
         if isinstance(v, bool) or not isinstance(v, int | float) or not np.isfinite(v):
-            raise InputError.of("pointing_model.fixed_term_needs", f"fixed.{given}")
+            raise InputError.of("pointing_model.fixed_value", f"fixed.{given}")
         held[key] = float(v)
     if held:
         check_terms([*names, *held])  # TF with HECE is singular even when one of them is fixed
     m = len(names)
     if not clip_sigma > 0:
-        raise InputError.of("pointing_model.clip_sigma_must", "clip_sigma")
+        raise InputError.of("pointing_model.clip_sigma", "clip_sigma")
     if not 0 < correlation_limit < 1:
-        raise InputError.of("pointing_model.correlation_limit_must", "correlation_limit")
+        raise InputError.of("pointing_model.correlation_limit", "correlation_limit")
     reasons: dict[int, str] = {}
     items = excluded.items() if isinstance(excluded, Mapping) else ((i, "excluded by the user")
                                                                     for i in excluded)
     for i, why in items:
         k = int(i)
         if not 0 <= k < data.n:
-            raise InputError.of("pointing_model.point_does_not",
+            raise InputError.of("pointing_model.no_such_point",
                                 "excluded",
                                 k=k,
                                 n=data.n,
@@ -409,7 +409,7 @@ def fit(
         used = np.flatnonzero(mask)
         dof = 2 * used.size - m
         if dof < 1:
-            raise InputError.of("pointing_model.points_give_equations",
+            raise InputError.of("pointing_model.too_few_points",
                                 "points",
                                 size=used.size,
                                 value=2 * used.size,
@@ -458,7 +458,7 @@ def refit(previous: PointingFit, terms: Iterable[str] | None = None, *, exclude:
     kept = {x.index: x.reason for x in previous.excluded}
     for i in restore:
         if int(i) not in kept:
-            raise InputError.of("pointing_model.point_not_excluded", "restore", i=int(i))
+            raise InputError.of("pointing_model.not_excluded", "restore", i=int(i))
         kept.pop(int(i))
     for i in exclude:
         kept.setdefault(int(i), "excluded by the user")

@@ -66,7 +66,7 @@ def points_from_time_angle(doc: Document, ctx: ReductionContext) -> tuple[pm.Poi
     from . import time_angle
 
     if doc.method != "time_angle":
-        raise InputError.of("pointing_session.pointing_model_fitted", "method", method=doc.method)
+        raise InputError.of("pointing_session.time_angle_only", "method", method=doc.method)
     ta = time_angle.reduce(doc, ctx)
     rows = ta["sightings"]
     az = np.radians([r["computed_azimuth_deg"] for r in rows])
@@ -112,7 +112,7 @@ def fit_document(
 def check_model(model: Any, field: str = "pointing_model") -> dict[str, float]:
     """A stored model {term: arcsec} validated (InputError naming ``field``)."""
     if not isinstance(model, Mapping) or not model:
-        raise InputError.of("pointing_session.give_model_term", field)
+        raise InputError.of("pointing_session.model_object", field)
     out: dict[str, float] = {}
     for name, value in model.items():
         try:
@@ -120,9 +120,9 @@ def check_model(model: Any, field: str = "pointing_model") -> dict[str, float]:
         except InputError as exc:
             raise InputError([exc.problems[0].at(f"{field}.{name}")]) from None
         if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
-            raise InputError.of("pointing_session.must_finite_number", f"{field}.{name}")
+            raise InputError.of("pointing_session.value", f"{field}.{name}")
         if abs(value) > 3 * 3600:
-            raise InputError.of("pointing_session.over_3_not", f"{field}.{name}", value=value)
+            raise InputError.of("pointing_session.too_large", f"{field}.{name}", value=value)
         out[key] = float(value)
     return out
 
@@ -134,7 +134,7 @@ def check_errors(errors: Any, field: str = "errors",
     if errors is None:
         return None
     if not isinstance(errors, Mapping):
-        raise InputError.of("pointing_session.give_errors_term", field)
+        raise InputError.of("pointing_session.errors_object", field)
     out: dict[str, float | None] = {}
     for name, sigma in errors.items():
         try:
@@ -142,10 +142,10 @@ def check_errors(errors: Any, field: str = "errors",
         except InputError as exc:
             raise InputError([exc.problems[0].at(f"{field}.{name}")]) from None
         if terms is not None and term not in terms:
-            raise InputError.of("pointing_session.error_but_no", f"{field}.{name}", term=term)
+            raise InputError.of("pointing_session.error_without_value", f"{field}.{name}", term=term)
         if sigma is not None and (isinstance(sigma, bool) or not isinstance(sigma, int | float)
                                   or not np.isfinite(sigma) or sigma < 0):
-            raise InputError.of("pointing_session.must_finite_non", f"{field}.{name}")
+            raise InputError.of("pointing_session.sigma", f"{field}.{name}")
         out[term] = None if sigma is None else float(sigma)
     return out
 

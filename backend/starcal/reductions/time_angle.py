@@ -45,9 +45,9 @@ def _stats(daz: np.ndarray, de: np.ndarray) -> dict:
 
 def _site(doc: Document) -> tuple[Site, SiteCoordinates, SiteIn]:
     if doc.site is None:
-        raise InputError.of("time_angle.time_angle_method", "site")
+        raise InputError.of("time_angle.needs_site", "site")
     if doc.site.approximate:
-        raise InputError.of("time_angle.site_marked_approximate", "site.approximate")
+        raise InputError.of("time_angle.approximate_site", "site.approximate")
     s = doc.site
     coords = site_coordinates(s)
     lat, lon = coords.astronomical(s.latitude_deg, s.longitude_deg)

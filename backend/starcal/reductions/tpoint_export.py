@@ -74,7 +74,7 @@ def time_angle_tpoint(doc: Document, ctx: ReductionContext, caption: str) -> str
     rows = ta["sightings"]
     keep = np.array([k for k in range(len(rows)) if k not in face_r], dtype=int)
     if keep.size == 0:
-        raise InputError.of("tpoint_export.every_reading_face", "sightings")
+        raise InputError.of("tpoint_export.no_face_left", "sightings")
     position = {doc.source_index(j): j for j in range(len(doc.sightings))}
     sights = [doc.sightings[position[rows[k]["sighting"]]] for k in keep]
     t, p, rh, wl = (_mean([getattr(x, name) for x in sights])

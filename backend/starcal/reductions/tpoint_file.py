@@ -57,7 +57,7 @@ def to_north_based_deg(azimuth_deg: np.ndarray, convention: str) -> np.ndarray:
     elif convention == "north0_east90":
         out = a
     else:
-        raise InputError.of("tpoint_file.unknown_azimuth_convention_2",
+        raise InputError.of("tpoint_file.convention_name",
                             "azimuth_convention",
                             convention=convention,
                             conventions=', '.join(CONVENTIONS))
@@ -156,10 +156,10 @@ def _run_parameters(lineno: int, text: str, problems: list[Problem]) -> dict | N
     vals = _floats(tokens)
     where = f"line {lineno}"
     if vals is None or len(vals) < 6:
-        problems.append(Problem.of("tpoint_file.run_parameters_line", where, text=text))
+        problems.append(Problem.of("tpoint_file.parameters_expected", where, text=text))
         return None
     if len(vals) > 12:
-        problems.append(Problem.of("tpoint_file.run_parameters_line_2", where, n_vals=len(vals)))
+        problems.append(Problem.of("tpoint_file.parameters_count", where, n_vals=len(vals)))
         return None
     d, m, s = vals[0:3]
     sign = -1.0 if tokens[0].lstrip().startswith("-") else 1.0
@@ -201,7 +201,7 @@ def read_tpoint(text: str, azimuth_convention: str | None = None) -> TpointRun:
     by default the convention a comment states is used, else TPOINT's own.
     """
     if azimuth_convention is not None and azimuth_convention not in CONVENTIONS:
-        raise InputError.of("tpoint_file.unknown_azimuth_convention",
+        raise InputError.of("tpoint_file.convention",
                             "azimuth_convention",
                             azimuth_convention=azimuth_convention,
                             conventions=', '.join(CONVENTIONS))
@@ -227,7 +227,7 @@ def read_tpoint(text: str, azimuth_convention: str | None = None) -> TpointRun:
                 continue
         if body.startswith(":"):
             if params_seen:
-                problems.append(Problem.of("tpoint_file.option_after_run", f"line {lineno}", body=body))
+                problems.append(Problem.of("tpoint_file.option_late", f"line {lineno}", body=body))
             options.append(body[1:].strip().upper())
             continue
         if body.upper() == "END":
@@ -241,7 +241,7 @@ def read_tpoint(text: str, azimuth_convention: str | None = None) -> TpointRun:
         vals = _floats(tokens)
         if vals is None or len(vals) not in (4, 6, 12, 14):
             what = "a non-number" if vals is None else f"{len(vals)} numbers"
-            problems.append(Problem.of("tpoint_file.expected_4_numbers",
+            problems.append(Problem.of("tpoint_file.record_numbers",
                                        f"line {lineno}",
                                        what=what,
                                        body=body))
@@ -249,7 +249,7 @@ def read_tpoint(text: str, azimuth_convention: str | None = None) -> TpointRun:
         if len(vals) >= 12:  # sexagesimal: d m s per angle, the sign on the degrees
             sexa = [x for k in range(4) if (x := _dms(tokens[3 * k], vals[3 * k:3 * k + 3])) is not None]
             if len(sexa) < 4:
-                problems.append(Problem.of("tpoint_file.minutes_seconds_must", f"line {lineno}", body=body))
+                problems.append(Problem.of("tpoint_file.dms", f"line {lineno}", body=body))
                 continue
             az, el, raz, rel = sexa
         else:
@@ -267,22 +267,22 @@ def read_tpoint(text: str, azimuth_convention: str | None = None) -> TpointRun:
             continue
         rows.append((lineno, az, el, raz, rel))
     if caption is None:
-        problems.append(Problem.of("tpoint_file.empty_file_tpoint", "line 1"))
+        problems.append(Problem.of("tpoint_file.empty", "line 1"))
     elif not params_seen:
-        problems.append(Problem.of("tpoint_file.no_run_parameters", f"line {len(lines)}"))
+        problems.append(Problem.of("tpoint_file.no_parameters", f"line {len(lines)}"))
     kinds = {o.split()[0] for o in options if o}
     if caption is not None and "ALTAZ" not in kinds:
         where = next((f"line {n}" for n, r in enumerate(lines, 1) if _strip_comment(r).startswith(":")),
                      "line 2")
-        problems.append(Problem.of("tpoint_file.no_altaz_option", where))
+        problems.append(Problem.of("tpoint_file.no_altaz", where))
     if caption is not None and "ALTAZ" not in kinds:
         raise InputError.collect(problems[-1:])  # not an ALTAZ TPOINT file: its lines mean nothing here
     if not problems and not rows:
-        problems.append(Problem.of("tpoint_file.no_observation_records", f"line {len(lines)}"))
+        problems.append(Problem.of("tpoint_file.no_records", f"line {len(lines)}"))
     if len(problems) > MAX_PROBLEMS:
         rest = problems[MAX_PROBLEMS:]
         lines_cut = f"{rest[0].field}..{(rest[-1].field or '').removeprefix('line ')}"
-        problems = problems[:MAX_PROBLEMS] + [Problem.of("tpoint_file.more_unreadable_lines", lines_cut,
+        problems = problems[:MAX_PROBLEMS] + [Problem.of("tpoint_file.more_lines", lines_cut,
                                                          n_rest=len(rest))]
     if problems:
         raise InputError.collect(problems)

@@ -21,7 +21,7 @@ def me(db: Session, who: Any) -> m.User:
 def sign_out(db: Session, who: Any) -> None:
     """End every bearer token of the caller's account (on every device)."""
     if who.via_key:
-        raise forbidden("accounts.station_key_does")
+        raise forbidden("accounts.key_no_logout")
     accounts.sign_out(db, who, users.get_user(db, who.user_id))
     commit(db)
 
@@ -29,7 +29,7 @@ def sign_out(db: Session, who: Any) -> None:
 def change_password(db: Session, who: Any, current: str, new: str) -> None:
     """Change the caller's own password (the current one is required); every earlier token ends."""
     if who.via_key:
-        raise forbidden("accounts.station_keys_cannot")
+        raise forbidden("accounts.key_no_password")
     user = users.get_user(db, who.user_id)
     if not verify_password(user.password_hash, current):
         raise ApiError.of(422, "accounts.current_password_wrong", "current_password")
@@ -45,7 +45,7 @@ def list_users(db: Session) -> Sequence[m.User]:
 
 def create_user(db: Session, who: Any, username: str, password: str, role: str, full_name: str) -> m.User:
     if who.via_key:
-        raise forbidden("accounts.station_keys_cannot_2")
+        raise forbidden("accounts.key_no_accounts")
     if users.get_user_by_name(db, username) is not None:
         raise conflict("accounts.user_exists", "username", username=username)
     user = users.create_user(db, who, username, password, role, full_name)
@@ -55,7 +55,7 @@ def create_user(db: Session, who: Any, username: str, password: str, role: str, 
 
 def patch_user(db: Session, who: Any, user_id: int, changes: dict[str, Any]) -> m.User:
     if who.via_key:
-        raise forbidden("accounts.station_keys_cannot_2")
+        raise forbidden("accounts.key_no_accounts")
     user = users.get_user(db, user_id)
     if user is None:
         raise not_found("user", user_id)
@@ -75,12 +75,12 @@ def list_keys(db: Session, who: Any) -> Sequence[m.ApiKey]:
 def create_key(db: Session, who: Any, user_id: int | None, name: str, scope: str) -> tuple[m.ApiKey, str]:
     """A station key acting as ``user_id`` (default: the caller); (row, the key shown once)."""
     if who.via_key:
-        raise forbidden("accounts.station_keys_cannot_3")
+        raise forbidden("accounts.key_no_keys")
     user = users.get_user(db, user_id or who.user_id)
     if user is None:
         raise not_found("user", user_id, "user_id")
     if user.id != who.user_id and not who.at_least("admin"):
-        raise forbidden("accounts.only_admin_may")
+        raise forbidden("accounts.key_for_other")
     row, key = users.create_api_key(db, who, user, name, scope)
     commit(db)
     return row, key
@@ -92,7 +92,7 @@ def revoke_key(db: Session, who: Any, key_id: int) -> m.ApiKey:
     if row is None:
         raise not_found("station key", key_id)
     if not who.at_least("admin") and row.created_by_id != who.user_id:
-        raise forbidden("accounts.only_supervisor_who")
+        raise forbidden("accounts.key_revoke_owner")
     users.revoke_api_key(db, who, row)
     commit(db)
     return row

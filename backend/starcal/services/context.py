@@ -90,7 +90,7 @@ def run_reduction(doc: Any, ctx: ReductionContext) -> dict:
         raise
     except Exception as exc:  # a reduction that cannot proceed on this input is the input's problem
         log.exception("reduction failed")
-        raise ApiError.of(422, "context.reduction_could_not", "sightings", name=type(exc).__name__,
+        raise ApiError.of(422, "context.reduction_failed", "sightings", name=type(exc).__name__,
                           exc=exc) from None
     return reports.validated(jsonable(report))
 

@@ -103,7 +103,7 @@ def session_csv(db: Session, who: Any, session_id: int, part: str) -> str:
         return to_csv(SIGHTING_COLUMNS, bundle["sightings"])
     red = bundle["reduction"]
     if red is None:
-        raise ApiError.of(409, "exports.session_no_stored", "part", session_id=session_id)
+        raise ApiError.of(409, "exports.no_reduction", "part", session_id=session_id)
     if part == "checks":
         checks = _checks(red["report"])
         return to_csv(columns_of(checks) or CHECK_COLUMNS, checks)

@@ -66,11 +66,11 @@ def correct(db: Session, model: dict | None, pointing_model_id: int | None, azim
     """Readings corrected by a model (raw → ideal): the model inline or stored, exactly one."""
     if (model is None) == (pointing_model_id is None):
         raise ApiError.of(422,
-                          "pointing.give_exactly_one",
+                          "pointing.model_or_id",
                           "pointing_model_id" if model is not None else "model")
     if len(azimuth_deg) != len(elevation_deg):
         raise ApiError.of(422,
-                          "pointing.azimuths_but_elevations",
+                          "pointing.lengths_differ",
                           "elevation_deg",
                           n_azimuth_deg=len(azimuth_deg),
                           n_elevation_deg=len(elevation_deg))
@@ -83,7 +83,7 @@ def correct(db: Session, model: dict | None, pointing_model_id: int | None, azim
     az, el = pm.correct_readings(np.radians(azimuth_deg), np.radians(elevation_deg), terms)
     bad = np.flatnonzero(~(np.isfinite(az) & np.isfinite(el)))
     if bad.size:
-        raise ApiError.of(422, "pointing.model_diverges_elevation", f"elevation_deg[{int(bad[0])}]")
+        raise ApiError.of(422, "pointing.zenith", f"elevation_deg[{int(bad[0])}]")
     return {"azimuth_deg": np.degrees(az).tolist(), "elevation_deg": np.degrees(el).tolist(),
             "model": terms, "pointing_model_id": stored.id if stored else None,
             "pointing_model_name": stored.name if stored else None}
@@ -92,15 +92,15 @@ def correct(db: Session, model: dict | None, pointing_model_id: int | None, azim
 def _from_fit(fit_report: dict[str, Any]) -> dict[str, Any]:
     """The columns a fit report gives: terms, errors, sky RMS, n, source (fields ``fit.*``)."""
     if fit_report.get("method", "pointing_model") != "pointing_model":
-        raise InputError.of("pointing.not_pointing_model", "fit.method", value=fit_report.get('method'))
+        raise InputError.of("pointing.not_fit_report", "fit.method", value=fit_report.get('method'))
     terms = ps.check_model(fit_report.get("terms"), "fit.terms")
     rms = fit_report.get("sky_rms_arcsec")
     if rms is not None and (isinstance(rms, bool) or not isinstance(rms, int | float)
                             or not math.isfinite(rms) or rms < 0):
-        raise InputError.of("pointing.must_finite_non", "fit.sky_rms_arcsec")
+        raise InputError.of("pointing.sigma", "fit.sky_rms_arcsec")
     n = fit_report.get("n")
     if n is not None and (isinstance(n, bool) or not isinstance(n, int) or not 1 <= n <= MAX_ID):
-        raise InputError.of("pointing.must_number_points", "fit.n")
+        raise InputError.of("pointing.n_points", "fit.n")
     src = fit_report.get("source") if isinstance(fit_report.get("source"), dict) else {}
     if src.get("kind") == "tpoint":
         caption = str(src.get("caption") or "").strip()
@@ -120,14 +120,14 @@ def create_model(db: Session, who: Any, instrument_id: int, body: Any) -> m.Poin
     if body.fit is not None:
         for key in ("terms", "errors"):
             if getattr(body, key) is not None:
-                raise ApiError.of(422, "pointing.give_either_fit", key, key=key)
+                raise ApiError.of(422, "pointing.fit_or_terms", key, key=key)
         values = _from_fit(body.fit)
     elif body.terms is not None:
         terms = ps.check_model(body.terms, "terms")
         values = {"terms": terms, "errors": ps.check_errors(body.errors, "errors", terms),
                   "sky_rms_arcsec": None, "n_points": None, "source": "manual"}
     else:
-        raise ApiError.of(422, "pointing.give_terms_term", "terms")
+        raise ApiError.of(422, "pointing.terms_or_fit", "terms")
     if body.source:
         values["source"] = body.source
     row = store.create_pointing_model(db, who, inst, name=body.name, fit_report=body.fit, **values)

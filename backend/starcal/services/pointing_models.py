@@ -23,13 +23,13 @@ def resolve(db: Session, ident: Any, field: str, instrument_id: int | None = Non
     """The stored model ``ident`` (422 naming ``field`` when unknown, or when it belongs to an
     instrument other than ``instrument_id``; None: any instrument)."""
     if isinstance(ident, bool) or not isinstance(ident, int) or not 1 <= ident <= MAX_ID:
-        raise ApiError.of(422, "pointing_models.give_id_stored", field)
+        raise ApiError.of(422, "pointing_models.id", field)
     row = get_pointing_model(db, ident)
     if row is None:
-        raise ApiError.of(422, "pointing_models.no_pointing_model", field, ident=ident)
+        raise ApiError.of(422, "pointing_models.not_found", field, ident=ident)
     if instrument_id is not None and row.instrument_id != instrument_id:
         raise ApiError.of(422,
-                          "pointing_models.pointing_model_belongs",
+                          "pointing_models.other_instrument",
                           field,
                           ident=ident,
                           name=row.name,
@@ -54,14 +54,14 @@ def apply_to_options(db: Session, session: m.ObservationSession, given: dict[str
     """
     field = f"options.{OPTION}"
     if given.get(OPTION) is not None and given.get("pointing_model") is not None:
-        raise ApiError.of(422, "pointing_models.give_pointing_model", field)
+        raise ApiError.of(422, "pointing_models.id_or_model", field)
     if given.get("pointing_model") is not None and OPTION not in given:
         merged.pop(OPTION, None)
     if merged.get(OPTION) is None:
         merged.pop(OPTION, None)
         return None
     if session.method != "arc_length":
-        raise ApiError.of(422, "pointing_models.stored_pointing_model", field, method=session.method)
+        raise ApiError.of(422, "pointing_models.arc_only", field, method=session.method)
     row = resolve(db, merged[OPTION], field, session.instrument_id)
     merged["pointing_model"] = dict(row.terms)
     return row
@@ -78,9 +78,9 @@ def apply_to_document(db: Session, data: Any) -> m.PointingModel | None:
         return None
     field = f"options.{OPTION}"
     if options.get("pointing_model") is not None:
-        raise ApiError.of(422, "pointing_models.give_pointing_model", field)
+        raise ApiError.of(422, "pointing_models.id_or_model", field)
     if data.get("method") != "arc_length":
-        raise ApiError.of(422, "pointing_models.stored_pointing_model_2", field, value=data.get('method'))
+        raise ApiError.of(422, "pointing_models.arc_only_document", field, value=data.get('method'))
     row = resolve(db, options.pop(OPTION), field)
     options["pointing_model"] = dict(row.terms)
     return row

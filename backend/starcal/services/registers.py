@@ -33,10 +33,10 @@ def unique_name(db: Session, model: type, name: str | None, what: str,
         return None
     name = registry_name(name)
     if not name:
-        raise ApiError.of(422, "registers.give_name_that", "name", what=what)
+        raise ApiError.of(422, "registers.blank_name", "name", what=what)
     for other_id, other in registers.names_with_ids(db, model):
         if other_id != own_id and registry_name(other) == name:
-            raise conflict("registers.named_exists_names", "name", what=what, other=other)
+            raise conflict("registers.name_exists", "name", what=what, other=other)
     return name
 
 
@@ -68,7 +68,7 @@ def patch_site(db: Session, who: Any, site_id: int, values: dict[str, Any]) -> m
 
 def _check_site(db: Session, site_id: int | None) -> None:
     if site_id is not None and registers.get_row(db, m.Site, site_id) is None:
-        raise ApiError.of(422, "registers.no_site_id", "site_id", site_id=site_id)
+        raise ApiError.of(422, "registers.no_site", "site_id", site_id=site_id)
 
 
 def create_base_point(db: Session, who: Any, values: dict[str, Any]) -> m.BasePoint:
@@ -97,7 +97,7 @@ def patch_base_point(db: Session, who: Any, base_point_id: int, values: dict[str
 
 def create_instrument(db: Session, who: Any, values: dict[str, Any]) -> m.Instrument:
     if registers.instrument_by_serial(db, values["serial"]) is not None:
-        raise conflict("registers.instrument_serial_exists", "serial", serial=values['serial'])
+        raise conflict("registers.serial_exists", "serial", serial=values['serial'])
     return create(db, who, m.Instrument(**values, created_at=utcnow()))
 
 
@@ -121,12 +121,12 @@ def _check_campaign(db: Session, values: dict, row: m.Campaign | None = None) ->
     start = values.get("starts_on", row.starts_on if row else None)
     end = values.get("ends_on", row.ends_on if row else None)
     if start and end and end < start:
-        raise ApiError.of(422, "registers.campaign_ends_before", "ends_on")
+        raise ApiError.of(422, "registers.campaign_dates", "ends_on")
     name = values.get("name")
     if name is not None:
         other = registers.campaign_by_name(db, name)
         if other is not None and (row is None or other.id != row.id):
-            raise conflict("registers.campaign_named_exists", "name", name=name)
+            raise conflict("registers.campaign_exists", "name", name=name)
 
 
 def list_campaigns(db: Session) -> list[CampaignOut]:
@@ -170,7 +170,7 @@ def import_catalog(db: Session, who: Any, name: str, fmt: str, content: str,
     name = registry_name(name)
     for other in catalogs.catalog_names(db):
         if registry_name(other) == name:
-            raise conflict("registers.catalog_named_exists", "name", other=other)
+            raise conflict("registers.catalog_exists", "name", other=other)
     try:
         if fmt == "csv":
             cat = read_csv(content, name)

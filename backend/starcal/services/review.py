@@ -120,7 +120,7 @@ def change_exclusion(state: Any, db: Session, who: Any, session_id: int, sightin
     if row.excluded == excluded:
         state_now = "excluded" if row.excluded else "included"
         raise ApiError.of(409,
-                          "review.sighting_already",
+                          "review.already",
                           "excluded",
                           sighting_id=sighting_id,
                           state_now=state_now)

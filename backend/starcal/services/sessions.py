@@ -61,9 +61,9 @@ def load(db: Session, session_id: int) -> m.ObservationSession:
 def ensure_owner(s: m.ObservationSession, who: Any) -> None:
     """403 unless the caller owns the session or supervises; 409 once approved."""
     if s.observer_id != who.user_id and (not who.at_least("supervisor") or who.own_work_only):
-        raise forbidden("sessions.observers_ingest_station")
+        raise forbidden("sessions.own_only")
     if s.status == "approved":
-        raise conflict("sessions.session_approved_cannot", "status")
+        raise conflict("sessions.approved_immutable", "status")
 
 
 def ensure_writer(s: m.ObservationSession, who: Any) -> None:
@@ -79,7 +79,7 @@ def ensure_writer(s: m.ObservationSession, who: Any) -> None:
 def create_session(db: Session, who: Any, values: dict[str, Any]) -> SessionOut:
     observer_id = values.pop("observer_id", None) or who.user_id
     if observer_id != who.user_id and (not who.at_least("supervisor") or who.own_work_only):
-        raise forbidden("sessions.observers_ingest_station_2")
+        raise forbidden("sessions.create_own_only")
     values["observer_id"] = observer_id
     check_references(db, values)
     if values.get("catalog_id") is None:
@@ -131,21 +131,21 @@ def patch_session(db: Session, who: Any, session_id: int, values: dict[str, Any]
     if "options" in values and values["options"] is None:
         values["options"] = {}
     if override is not None and (new_status != "approved" or not who.at_least("admin")):
-        raise forbidden("sessions.override_reason_admin")
+        raise forbidden("sessions.override_reason")
     overridden: list[str] = []
     if new_status is not None and new_status != s.status:
         rule = TRANSITIONS.get((s.status, new_status))
         if rule is None:
-            raise conflict("sessions.session_cannot_become",
+            raise conflict("sessions.transition",
                            "status",
                            status=s.status,
                            new_status=new_status)
         if rule == "supervisor" and not who.at_least("supervisor"):
-            raise forbidden("sessions.only_supervisors_approve")
+            raise forbidden("sessions.decide_supervisor")
         if rule == "owner" and s.observer_id != who.user_id and not who.at_least("supervisor"):
-            raise forbidden("sessions.only_observer_supervisor")
+            raise forbidden("sessions.submit_owner")
         if new_status == "submitted" and not sightings.list_sightings(db, s.id):
-            raise conflict("sessions.session_no_sightings_2", "status")
+            raise conflict("sessions.nothing_to_submit", "status")
         values["status"] = new_status
         now = utcnow()
         if new_status == "submitted":
@@ -161,7 +161,7 @@ def patch_session(db: Session, who: Any, session_id: int, values: dict[str, Any]
             values["reviewed_at"] = now
     if comment is not None:
         if not who.at_least("supervisor"):
-            raise forbidden("sessions.only_supervisors_write")
+            raise forbidden("sessions.comment_supervisor")
         values["review_comment"] = comment
     if values:
         values["updated_at"] = utcnow()
@@ -183,14 +183,14 @@ def _check_four_eyes(db: Session, s: m.ObservationSession, who: Any, override: s
         return conflicts
     advice = ("give override_reason to override (audited)" if who.at_least("admin")
               else "another supervisor must approve it")
-    raise forbidden("sessions.four_eyes_you", conflicts='; '.join(conflicts), advice=advice)
+    raise forbidden("sessions.four_eyes", conflicts='; '.join(conflicts), advice=advice)
 
 
 def _pin_approval(db: Session, s: m.ObservationSession) -> dict:
     """409 unless a stored reduction of the current sightings exists; the values to pin it."""
     red, why = lifecycle.approvable_reduction(db, s)
     if red is None:
-        raise conflict("sessions.approval_needs_stored", "status", why=why)
+        raise conflict("sessions.approval_needs_reduction", "status", why=why)
     return {"approved_reduction_version": red.version, "approved_report_sha256": sha256_of(red.report)}
 
 
@@ -205,7 +205,7 @@ def parsed_document(db: Session, s: m.ObservationSession, options: dict | None =
     """The stored session's exchange document (raw) and parsed; 422 without sightings."""
     rows = sightings.list_sightings(db, s.id)
     if not rows:
-        raise ApiError.of(422, "sessions.session_no_sightings", field)
+        raise ApiError.of(422, "sessions.no_sightings", field)
     raw = store.session_document(db, s, rows, options)
     return raw, validate_document(raw)
 
@@ -225,16 +225,16 @@ def validate_sightings(data: Any) -> tuple[list[tuple[SightingIn, dict]], bool]:
     single = isinstance(data, dict)
     items = [data] if single else data
     if not isinstance(items, list):
-        raise ApiError.of(422, "sessions.send_one_sighting", None)
+        raise ApiError.of(422, "sessions.sighting_body", None)
     if not items:
-        raise ApiError.of(422, "sessions.list_sightings_empty", "sightings")
+        raise ApiError.of(422, "sessions.empty_list", "sightings")
     if len(items) > MAX_BATCH:
-        raise ApiError.of(413, "sessions.most_sightings_per", "sightings", max_batch=MAX_BATCH)
+        raise ApiError.of(413, "sessions.batch_too_large", "sightings", max_batch=MAX_BATCH)
     out, problems = [], []
     for i, raw in enumerate(items):
         prefix = None if single else f"sightings[{i}]"
         if not isinstance(raw, dict):
-            problems.append(Problem.of("sessions.sighting_must_json", prefix))
+            problems.append(Problem.of("sessions.sighting_not_object", prefix))
             continue
         try:
             out.append((SightingIn.model_validate(raw), raw))
@@ -308,7 +308,7 @@ def sighting_of(db: Session, s: m.ObservationSession, sighting_id: int) -> m.Sig
     row = get_row(db, m.Sighting, sighting_id)
     if row is None or row.session_id != s.id:
         raise ApiError.of(404,
-                          "sessions.session_no_sighting",
+                          "sessions.no_sighting",
                           "sighting_id",
                           id=s.id,
                           sighting_id=sighting_id)
@@ -322,7 +322,7 @@ def exclude_sighting(db: Session, who: Any, session_id: int, sighting_id: int, e
     row = sighting_of(db, s, sighting_id)
     ensure_writer(s, who)
     if excluded and not (reason or "").strip():
-        raise ApiError.of(422, "sessions.give_reason_excluding", "reason")
+        raise ApiError.of(422, "sessions.exclusion_reason", "reason")
     sightings.set_exclusion(db, who, row, excluded, reason)
     commit(db)
     return SightingOut.model_validate(row)
@@ -342,7 +342,7 @@ def reduce_session(state: Any, db: Session, who: Any, session_id: int,
     options = options or {}
     rows = sightings.list_sightings(db, s.id)
     if not rows:
-        raise ApiError.of(422, "sessions.session_no_sightings", "sightings")
+        raise ApiError.of(422, "sessions.no_sightings", "sightings")
     raw = store.session_document(db, s, rows, options)
     # options.pointing_model_id: a stored model of the session's instrument → options.pointing_model
     stored_model = pointing_models.apply_to_options(db, s, options, raw["options"])
@@ -368,7 +368,7 @@ def get_reduction(db: Session, session_id: int, version: int) -> ReductionOut:
         if r.version == version:
             return ReductionOut.model_validate(r)
     raise ApiError.of(404,
-                      "sessions.session_no_reduction",
+                      "sessions.no_reduction_version",
                       "version",
                       session_id=session_id,
                       version=version)

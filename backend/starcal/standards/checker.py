@@ -198,7 +198,7 @@ def load_rule_set(name: str | None = None, grade: int | str = 2, field: str = "o
     try:
         grade_i = int(grade)
     except (TypeError, ValueError):
-        raise InputError.of("checker.grade_must_1", "options.grade", grade=grade) from None
+        raise InputError.of("checker.grade", "options.grade", grade=grade) from None
     by_name = [r for r in _all() if r.name.lower() == str(name).strip().lower()]
     if not by_name:
         known = sorted({r.name for r in _all()})
@@ -207,4 +207,4 @@ def load_rule_set(name: str | None = None, grade: int | str = 2, field: str = "o
         if r.grade == grade_i:
             return r
     grades = ", ".join(str(r.grade) for r in by_name)
-    raise InputError.of("checker.rule_set_no", "options.grade", name=name, grade=grade, grades=grades)
+    raise InputError.of("checker.no_such_grade", "options.grade", name=name, grade=grade, grades=grades)

@@ -42,7 +42,7 @@ def upload(body: EopUploadIn, request: Request, who: Supervisor, db: DbSession) 
     """Check, store and activate an IERS file; an unreadable or implausible one is refused (422)."""
     name = Path(body.filename).name
     if name in ("", ".", ".."):
-        raise ApiError.of(422, "eop.give_file_s", "filename")
+        raise ApiError.of(422, "eop.file_name", "filename")
     row = eop_store.receive(db, who, name, body.content)
     commit(db)
     eop_store.install(row, request.app.state.settings.eop_dir)

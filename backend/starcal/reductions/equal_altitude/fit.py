@@ -61,7 +61,7 @@ def gauss_newton(
         x = x + fit.dx
         if abs(fit.dx[0]) < _CONVERGED_RAD and abs(fit.dx[1]) < _CONVERGED_RAD:
             return x, fit, k
-    raise InputError.of("fit.equal_altitude_solution", "site")
+    raise InputError.of("equal_altitude.no_convergence", "site")
 
 
 

@@ -29,7 +29,7 @@ def group_labels(doc: Document, rows: np.ndarray, source: np.ndarray) -> tuple[n
     missing = [int(i) for i, g in zip(source, labels, strict=True) if g is None]
     if missing:
         raise InputError.collect([
-            Problem.of("groups.some_sightings_name", f"sightings[{i}].group") for i in missing
+            Problem.of("equal_altitude.group_missing", f"sightings[{i}].group") for i in missing
         ])
     return np.array(labels, dtype=object), notes
 
@@ -42,20 +42,20 @@ def validate_groups(labels, keys, mjd: np.ndarray, readings: Readings, opts: Opt
         first = int(readings.index[np.flatnonzero(sel)[0]])
         n_stars = np.unique(keys[sel]).size
         if n_stars < MIN_STARS:
-            problems.append(Problem.of("groups.group_star_s",
+            problems.append(Problem.of("equal_altitude.group_too_few_stars",
                                        f"sightings[{first}].group",
                                        g=g,
                                        n_stars=n_stars,
                                        min_stars=MIN_STARS))
         if sel.sum() <= n_unknowns + 1:
-            problems.append(Problem.of("groups.group_sightings_more",
+            problems.append(Problem.of("equal_altitude.group_too_few_sightings",
                                        f"sightings[{first}].group",
                                        g=g,
                                        sum=int(sel.sum()),
                                        value=n_unknowns + 1))
         span_h = (mjd[sel].max() - mjd[sel].min()) * 24.0
         if span_h > opts.max_group_span_h:
-            problems.append(Problem.of("groups.sightings_group_lie",
+            problems.append(Problem.of("equal_altitude.group_span",
                                        f"sightings[{first}].group",
                                        g=g,
                                        value=span_h / 24.0,

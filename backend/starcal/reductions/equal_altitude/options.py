@@ -46,7 +46,7 @@ def parse_options(doc: Document) -> Options:
     """The options of ``doc`` (unknown or bad ones raise :class:`InputError`, all at once)."""
     opts = doc.options or {}
     problems = [
-        Problem.of("options.unknown_option_known", f"options.{k}", options=', '.join(sorted(OPTIONS)))
+        Problem.of("options.unknown", f"options.{k}", options=', '.join(sorted(OPTIONS)))
         for k in opts if k not in OPTIONS
     ]
 
@@ -60,21 +60,21 @@ def parse_options(doc: Document) -> Options:
     def number(name: str, default: float, lo: float, hi: float) -> float:
         v = opts.get(name, default)
         if isinstance(v, bool) or not isinstance(v, int | float) or not (lo <= v <= hi):
-            problems.append(Problem.of("options.must_number_from", f"options.{name}", lo=lo, hi=hi))
+            problems.append(Problem.of("options.number_range", f"options.{name}", lo=lo, hi=hi))
             return default
         return float(v)
 
     def text(name: str) -> str | None:
         v = opts.get(name)
         if v is not None and not isinstance(v, str):
-            problems.append(Problem.of("options.must_text", f"options.{name}"))
+            problems.append(Problem.of("options.text", f"options.{name}"))
             return None
         return v
 
     flag("skip_bad_sightings")  # validated here, applied by reductions.skipping
     reject = number("reject_sigma", 3.0, 0.0, 100.0)
     if 0 < reject < 2.0:
-        problems.append(Problem.of("options.use_0_no", "options.reject_sigma"))
+        problems.append(Problem.of("options.reject_sigma", "options.reject_sigma"))
     relaxed_m0, refraction_scale = flag("relaxed_m0"), flag("refraction_scale")
     keep_failed_groups = flag("keep_failed_groups")
     observer, instrument = text("observer"), text("instrument")
@@ -82,7 +82,7 @@ def parse_options(doc: Document) -> Options:
     reject_stars = flag("reject_stars", True)
     grade = opts.get("grade", 2)
     if grade not in (1, 2, "1", "2"):
-        problems.append(Problem.of("options.must_1_2", "options.grade"))
+        problems.append(Problem.of("options.grade", "options.grade"))
         grade = 2
     rule_set_name = opts.get("rule_set")
     if problems:

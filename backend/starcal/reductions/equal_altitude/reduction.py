@@ -83,7 +83,7 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
     """Equal-altitude report: group solutions, the point result, personal equation, checks."""
     opts = parse_options(doc)
     if doc.site is None:
-        raise InputError.of("reduction.equal_altitude_needs", "site")
+        raise InputError.of("equal_altitude.needs_site", "site")
     given = doc.site
     coords = site_coordinates(given)
     doc, readings, skipped = prepare_skipping(doc, ctx, need_utc=True)

@@ -53,14 +53,14 @@ def _text_not_number(value: Any) -> Any:
     """Instants and dates are ISO 8601 text: a number (or a numeric string, which pydantic
     would read as Unix seconds) is refused."""
     if isinstance(value, bool | int | float) or (isinstance(value, str) and _NUMERIC.fullmatch(value)):
-        raise ValueError("must be ISO 8601 text such as 2024-03-01T21:15:30Z (or 2024-03-01 for "
-                         "a date), not a number")
+        raise messages.pydantic_error("type.iso_text")
     return value
 
 
 def _plausible_year(value: date) -> date:
     if not MIN_YEAR <= value.year <= MAX_YEAR:
-        raise ValueError(f"the year {value.year} is outside {MIN_YEAR}..{MAX_YEAR}: check the date")
+        raise messages.pydantic_error("type.year_range", year=value.year, min_year=MIN_YEAR,
+                                      max_year=MAX_YEAR)
     return value
 
 

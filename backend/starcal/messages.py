@@ -611,12 +611,16 @@ MESSAGES: dict[str, str] = {
     "type.integer": "must be a whole number (not text, true or false)",
     "type.integer_fraction": "Input should be a valid integer, got a number with a fractional part",
     "type.integer_text": "Input should be a valid integer, unable to parse string as an integer",
+    "type.iso_text": (
+        "must be ISO 8601 text such as 2024-03-01T21:15:30Z (or 2024-03-01 for a date), not a number"
+    ),
     "type.list": "must be a JSON list",
     "type.number": "must be a number (not text, true or false)",
     "type.number_text": "Input should be a valid number, unable to parse string as a number",
     "type.object": "must be a JSON object",
     "type.text": "must be text (in double quotes)",
     "type.timezone": "Input should have timezone info",
+    "type.year_range": "the year {year} is outside {min_year}..{max_year}: check the date",
     "user.exists": "user {username!r} exists: use `starcal user passwd`",
     "user.no_such_user": "no user {username!r}: see `starcal user list`",
     "user.passwords_differ": "the two passwords differ",

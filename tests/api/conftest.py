@@ -82,6 +82,8 @@ def _check_every_error_answer_carries_a_code() -> None:
                 code, params = item.get("code"), item.get("params")
                 assert code in MESSAGES and isinstance(params, dict), (
                     f"{method} {url} → {answer.status_code}: a problem without a known code: {item!r}")
+                assert not (code == "request.invalid" and params.get("type") == "value_error"), (
+                    f"{method} {url}: a validator raised a bare ValueError: {item!r}")
                 if code not in pydantic_worded:
                     assert render(code, params) == item["message"], (
                         f"{method} {url}: {code} {params} does not render to {item['message']!r}")

@@ -137,12 +137,16 @@ def test_every_raise_site_names_a_code_of_the_catalog():
 
 
 def test_validators_refuse_with_a_code():
-    """A pydantic validator raises messages.pydantic_error(code), never a bare ValueError."""
+    """A pydantic validator (decorated, or given to Before/AfterValidator) raises
+    messages.pydantic_error(code), never a bare ValueError."""
     found = []
     for path in sorted(PACKAGE.rglob("*.py")):
-        for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
-            if isinstance(node, ast.FunctionDef) and any(
-                    "validator" in ast.unparse(d) for d in node.decorator_list):
+        tree = ast.parse(path.read_text(encoding="utf-8"))
+        wrapped = {ast.unparse(n.args[0]) for n in ast.walk(tree) if isinstance(n, ast.Call) and n.args
+                   and ast.unparse(n.func).endswith(("BeforeValidator", "AfterValidator", "WrapValidator"))}
+        for node in ast.walk(tree):
+            if isinstance(node, ast.FunctionDef) and (node.name in wrapped or any(
+                    "validator" in ast.unparse(d) for d in node.decorator_list)):
                 for inner in ast.walk(node):
                     if isinstance(inner, ast.Raise) and "ValueError" in ast.unparse(inner.exc or node):
                         found.append(f"{path.relative_to(PACKAGE)}:{inner.lineno}")
@@ -247,6 +251,13 @@ def test_validation_answers_carry_pydantic_context_as_params(api):
     nul = api.client.post("/api/v1/sites", headers=api.h("supervisor"), json={
         "name": "A\u0000", "latitude_deg": 1.0, "longitude_deg": 0.0, "height_m": 0.0})
     assert [(d["field"], d["code"]) for d in nul.json()["detail"]] == [("name", "text.nul")]
+    for started_at, code, params in ((1700000000, "type.iso_text", {}),
+                                     ("1800-01-01T00:00:00Z", "type.year_range",
+                                      {"year": 1800, "min_year": 1900, "max_year": 2100})):
+        answer = api.client.post("/api/v1/sessions", headers=h, json={"method": "arc_length",
+                                                                      "started_at": started_at})
+        assert [(d["field"], d["code"], d["params"]) for d in answer.json()["detail"]] == [
+            ("started_at", code, params)], answer.text
     route = api.client.get("/api/v1/no-such-thing", headers=h)
     assert route.status_code == 404 and route.json()["detail"][0]["code"] == "http.not_found"
 

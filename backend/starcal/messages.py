@@ -305,6 +305,15 @@ MESSAGES: dict[str, str] = {
     "length.list_min": "List should have at least {min_length} items after validation, not {actual_length}",
     "length.text_max": "String should have at most {max_length} characters",
     "length.text_min": "String should have at least {min_length} characters",
+    "lifecycle.no_reduction": "the session has no stored reduction",
+    "lifecycle.own_key": (
+        "it was recorded through station key {prefix!r} ({name}), which you created for another account"
+    ),
+    "lifecycle.own_session": "this is your own session",
+    "lifecycle.reduction_outdated": (
+        "reduction version {version} did not use the session's current sightings (an exclusion changed "
+        "since)"
+    ),
     "low_elevation.below_minimum": (
         "{el_deg:g}° is below {min_elevation_deg:g}°, the minimum elevation: refraction there is uncertain "
         "by {u:.1f}\" ({uncertainty}); sight stars higher, exclude this reading, or set "
@@ -516,6 +525,8 @@ MESSAGES: dict[str, str] = {
     "sessions.empty_list": "the list of sightings is empty",
     "sessions.exclusion_reason": "give the reason for excluding this reading",
     "sessions.four_eyes": "four eyes: you may not approve this session: {conflicts}; {advice}",
+    "sessions.four_eyes_other": "another supervisor must approve it",
+    "sessions.four_eyes_override": "give override_reason to override (audited)",
     "sessions.frozen": (
         "the session is submitted for review and frozen: withdraw the submission first (PATCH status "
         "\"draft\"; a supervisor may return it instead), change it, then submit again"

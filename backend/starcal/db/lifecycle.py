@@ -19,6 +19,7 @@ from typing import Any
 from sqlalchemy import and_, or_, select
 from sqlalchemy.orm import Session
 
+from ..messages import message_of
 from . import models as m
 from .base import utcnow
 from .eop_store import active_upload, upload_ref
@@ -81,19 +82,19 @@ def register_changed(db: Session, s: m.ObservationSession) -> bool:
         _base_point(db, ctx["base_point_id"]) != ctx.get("base_point")
 
 
-def approvable_reduction(db: Session, s: m.ObservationSession) -> tuple[m.Reduction | None, str]:
-    """(the newest reduction, "") when it used the current sightings; else (None, why)."""
+def approvable_reduction(db: Session, s: m.ObservationSession) -> tuple[m.Reduction | None, dict | None]:
+    """(the newest reduction, None) when it used the current sightings; else (None, why: a
+    message of :mod:`starcal.messages`)."""
     newest = db.scalar(select(m.Reduction).where(m.Reduction.session_id == s.id)
                        .order_by(m.Reduction.version.desc()).limit(1))
     if newest is None:
-        return None, "the session has no stored reduction"
+        return None, message_of("lifecycle.no_reduction")
     used = db.scalars(select(m.Sighting.id).where(m.Sighting.session_id == s.id,
                                                   m.Sighting.excluded.is_(False))
                       .order_by(m.Sighting.id)).all()
     if sorted(newest.sighting_ids) != list(used):
-        return None, (f"reduction version {newest.version} did not use the session's current "
-                      "sightings (an exclusion changed since)")
-    return newest, ""
+        return None, message_of("lifecycle.reduction_outdated", version=newest.version)
+    return newest, None
 
 
 def station_keys_used(db: Session, s: m.ObservationSession) -> list[m.ApiKey]:
@@ -107,13 +108,12 @@ def station_keys_used(db: Session, s: m.ObservationSession) -> list[m.ApiKey]:
     return list(db.scalars(select(m.ApiKey).where(m.ApiKey.id.in_(key_ids)).order_by(m.ApiKey.id)))
 
 
-def four_eyes_conflicts(db: Session, s: m.ObservationSession, user_id: int) -> list[str]:
-    """Why ``user_id`` may not approve ``s`` (empty: they may)."""
+def four_eyes_conflicts(db: Session, s: m.ObservationSession, user_id: int) -> list[dict]:
+    """Why ``user_id`` may not approve ``s``, as messages of :mod:`starcal.messages` (empty: they may)."""
     out = []
     if s.observer_id == user_id:
-        out.append("this is your own session")
+        out.append(message_of("lifecycle.own_session"))
     for key in station_keys_used(db, s):
         if key.created_by_id == user_id and key.user_id != user_id:
-            out.append(f"it was recorded through station key {key.prefix!r} ({key.name}), "
-                       "which you created for another account")
+            out.append(message_of("lifecycle.own_key", prefix=key.prefix, name=key.name))
     return out

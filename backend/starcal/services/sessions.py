@@ -24,6 +24,7 @@ from ..db.base import utcnow
 from ..db.registers import get_row
 from ..errors import InputError, Problem
 from ..exchange import Document, SightingIn, problems_from_validation
+from ..messages import message_of, render
 from ..schemas import ReductionOut, SessionOut, SightingOut
 from . import pointing_models
 from .common import check_references, commit, get_or_404
@@ -169,21 +170,22 @@ def patch_session(db: Session, who: Any, session_id: int, values: dict[str, Any]
         audit_log.update(db, who, s, values, action=action)
         if overridden:
             audit_log.audit(db, who, "four-eyes-override", s, before=None,
-                            after={"reason": override, "rules": overridden})
+                            after={"reason": override,
+                                   "rules": [render(r["code"], r["params"]) for r in overridden]})
         commit(db)
     return session_out(db, s)
 
 
-def _check_four_eyes(db: Session, s: m.ObservationSession, who: Any, override: str | None) -> list[str]:
+def _check_four_eyes(db: Session, s: m.ObservationSession, who: Any, override: str | None) -> list[dict]:
     """403 when ``who`` may not approve ``s``; an admin's reason overrides (returns the rules)."""
     conflicts = lifecycle.four_eyes_conflicts(db, s, who.user_id)
     if not conflicts:
         return []
     if who.at_least("admin") and override is not None:
         return conflicts
-    advice = ("give override_reason to override (audited)" if who.at_least("admin")
-              else "another supervisor must approve it")
-    raise forbidden("sessions.four_eyes", conflicts='; '.join(conflicts), advice=advice)
+    advice = message_of("sessions.four_eyes_override" if who.at_least("admin")
+                        else "sessions.four_eyes_other")
+    raise forbidden("sessions.four_eyes", conflicts=conflicts, advice=advice)
 
 
 def _pin_approval(db: Session, s: m.ObservationSession) -> dict:

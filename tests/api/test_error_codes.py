@@ -115,7 +115,8 @@ def test_every_raise_site_names_a_code_of_the_catalog():
                 bare.append(f"{rel}:{node.lineno} {callee} without a code")
                 continue
             arg = node.args[i]
-            if isinstance(arg, ast.IfExp) and all(isinstance(a, ast.Constant) for a in (arg.body, arg.orelse)):
+            if isinstance(arg, ast.IfExp) and all(isinstance(a, ast.Constant)
+                                                  for a in (arg.body, arg.orelse)):
                 both = {arg.body.value, arg.orelse.value}  # type: ignore[attr-defined]
                 assert both <= set(MESSAGES), f"{rel}:{node.lineno}"
                 coded += 1

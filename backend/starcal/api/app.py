@@ -181,7 +181,7 @@ def create_app(settings: Settings | None = None, database: Database | None = Non
         version=__version__,
         description="Calibrate survey and tracking instruments against the stars. "
         "Sign in with POST /api/v1/auth/token (bearer JWT) or send a station key as X-API-Key. "
-        "Errors answer {\"detail\": [{\"field\", \"message\"}]}.",
+        "Errors answer {\"detail\": [{\"field\", \"message\", \"code\", \"params\"}]} (codes: docs/api.md).",
         openapi_url="/openapi.json",
         docs_url=None,  # served below from local files: no CDN at an offline site
         redoc_url=None,

@@ -61,12 +61,17 @@ def screen(labels: list[str], targets: list[str], az_deg: np.ndarray, el_deg: np
     first[g[::-1]] = np.arange(len(g))[::-1]
     for i in range(len(g)):
         if targets[i] != targets[first[g[i]]]:
-            raise InputError(f"burst {names[g[i]]!r} mixes {targets[first[g[i]]]!r} and {targets[i]!r}: "
-                             "a burst is the frames of one star", f"sightings[{sightings[i]}].burst")
+            raise InputError.of("bursts.mixed_targets",
+                                f"sightings[{sightings[i]}].burst",
+                                names=names[g[i]],
+                                targets=targets[first[g[i]]],
+                                targets_2=targets[i])
         if faces is not None and faces[i] != faces[first[g[i]]]:
-            raise InputError(f"burst {names[g[i]]!r} mixes face {faces[first[g[i]]]} and face {faces[i]}: "
-                             "a burst is the frames of one star on one face (give each face its own "
-                             "burst label)", f"sightings[{sightings[i]}].face")
+            raise InputError.of("bursts.mixed_faces",
+                                f"sightings[{sightings[i]}].face",
+                                names=names[g[i]],
+                                faces=faces[first[g[i]]],
+                                faces_2=faces[i])
     daz = (az_deg - az_deg[first][g] + 180.0) % 360.0 - 180.0
     de = el_deg - el_deg[first][g]
     x, y = daz * np.cos(np.radians(el_deg)) * 3600.0, de * 3600.0
@@ -144,9 +149,8 @@ def check_span(label: str, t_s: np.ndarray, doc_index: np.ndarray) -> None:
     span = float(np.ptp(t_s)) if len(t_s) else 0.0
     if span > MAX_SPAN_S:
         last = int(doc_index[int(np.argmax(t_s))])
-        raise InputError(f"burst {label!r} spans {span:.0f} s, more than {MAX_SPAN_S:g} s: a "
-                         "burst is the frames of one pointing; give each pointing its own label",
-                         f"sightings[{last}].burst")
+        raise InputError.of("bursts.span", f"sightings[{last}].burst", label=label, span=span,
+                            max_burst_span_s=MAX_SPAN_S)
 
 
 def mean_direction(lon_rad: np.ndarray, lat_rad: np.ndarray) -> tuple[float, float]:

@@ -19,6 +19,7 @@ def test_a_fit_with_no_source_is_a_422_naming_the_document():
     db = Mock()
     with pytest.raises(ApiError) as err:
         pointing.fit(None, db, body)
-    assert (err.value.status, err.value.field) == (422, "document")
-    assert "exactly one of tpoint, document or session_id" in str(err.value)
+    (problem,) = err.value.problems
+    assert (err.value.status, problem.field, problem.code) == (422, "document", "pointing.one_source")
+    assert problem.message.startswith("give exactly one of tpoint") and problem.message.endswith("got none")
     db.rollback.assert_called_once()  # the look-ups' transaction ended before the refusal

@@ -43,8 +43,7 @@ def check_last_admin(db: Session, user: m.User, changes: dict[str, Any]) -> None
     deactivated = changes.get("active", True) is False
     if (demoted or deactivated) and active_admins(db) <= 1:
         field = "role" if demoted else "active"
-        raise LastAdminError(f"{user.username!r} is the last active admin: make another admin "
-                             "first", field)
+        raise LastAdminError.of("accounts.last_admin", field, username=user.username)
 
 
 def update_user(db: Session, actor: Actor | None, user: m.User, changes: dict[str, Any]) -> m.User:
@@ -92,6 +91,8 @@ USERNAME_PATTERN = re.compile(r"[A-Za-z0-9_.@-]{1,64}")
 def check_new_credentials(username: str | None, password: str | None) -> None:
     """The rules the API's schemas state, for callers without them (the CLI)."""
     if username is not None and not USERNAME_PATTERN.fullmatch(username):
-        raise InputError("1 to 64 letters, digits or . _ @ -", "username")
+        raise InputError.of("accounts.username_chars", "username")
     if password is not None and not MIN_PASSWORD_LENGTH <= len(password) <= 200:
-        raise InputError(f"a password has {MIN_PASSWORD_LENGTH} to 200 characters", "password")
+        raise InputError.of("accounts.password_length",
+                            "password",
+                            min_password_length=MIN_PASSWORD_LENGTH)

@@ -23,21 +23,15 @@ _UNIX_EPOCH = datetime(1970, 1, 1)
 def check_site(site: Site, problems: list[Problem]) -> None:
     """Append a :class:`Problem` per site coordinate out of its range."""
     if not _within(site.latitude_deg, LATITUDE_DEG_RANGE):
-        problems.append(Problem("site.latitude_deg",
-                                f"must be a number within {_span(LATITUDE_DEG_RANGE)} degrees"))
+        problems.append(Problem.of("planning.latitude", "site.latitude_deg"))
     if not _within(site.longitude_deg, LONGITUDE_DEG_RANGE):
-        problems.append(Problem("site.longitude_deg",
-                                f"must be a number within {_span(LONGITUDE_DEG_RANGE)} degrees"))
+        problems.append(Problem.of("planning.longitude", "site.longitude_deg"))
     if not _within(site.height_m, HEIGHT_M_RANGE):
-        problems.append(Problem("site.height_m", f"must be within {_span(HEIGHT_M_RANGE)} m"))
+        problems.append(Problem.of("planning.height", "site.height_m"))
 
 
 def _within(value: float, accepted: Range) -> bool:
     return bool(np.isfinite(value)) and value in accepted
-
-
-def _span(accepted: Range) -> str:
-    return f"[{accepted.min:g}, {accepted.max:g}]"
 
 
 def site_dict(site: Site) -> dict:

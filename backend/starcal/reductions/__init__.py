@@ -22,7 +22,7 @@ def reduce_document(doc: Document | dict[str, Any],
         doc = parse_document(doc, skip_bad=wants_skip_bad(doc))
     spec = methods.get(doc.method)
     if spec is None:
-        raise InputError(f"unknown method {doc.method!r}", "method")
+        raise InputError.of("reductions.unknown_method", "method", method=doc.method)
     return spec.reduce(doc, context or ReductionContext())
 
 

@@ -49,6 +49,7 @@ from ..astro.spherical import ARCSEC_PER_RAD, arc_rad
 from ..astro.stars import resolve_targets
 from ..errors import InputError
 from ..exchange import Document
+from . import bursts as frame_bursts
 from . import low_elevation
 from .arc_blunders import REJECT_SIGMA, screen, subset
 from .common import Readings, ReductionContext, eop_override, provenance
@@ -59,8 +60,6 @@ from .skipping import prepare_skipping
 from .tolerance import OMEGA_RAD_S, PAPER_RULE_S, arc_change_rad, time_tolerance_s
 
 MODES = ("compensated", "classic")
-#: a burst is one pointing: its frames within this of each other (a tracker's burst lasts seconds)
-MAX_BURST_SPAN_S = 120.0
 #: the paper's 1" tolerance (5 min 24 s): the longest unbracketed Polaris–star gap without a warning
 MAX_GAP_S = PAPER_RULE_S["tolerance_1as_s"]
 OPTION_DEFAULTS: dict[str, Any] = {
@@ -84,7 +83,7 @@ def _number(opts: dict, name: str, minimum: float) -> float:
     value = opts[name]
     if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value) \
             or value < minimum:
-        raise InputError(f"must be a number ≥ {minimum:g} (seconds)", f"options.{name}")
+        raise InputError.of("arc_length.seconds_min", f"options.{name}", minimum=minimum)
     return float(value)
 
 
@@ -94,21 +93,23 @@ def options_of(doc: Document) -> tuple[dict, list[str]]:
     warnings = [f"option {k!r} is not an arc_length option and was ignored"
                 for k in doc.options if k not in OPTION_DEFAULTS and k not in low_elevation.OPTIONS]
     if opts["mode"] not in (None, *MODES):
-        raise InputError(f"unknown mode {opts['mode']!r}: use 'compensated' or 'classic'", "options.mode")
+        raise InputError.of("arc_length.unknown_mode", "options.mode", mode=opts['mode'])
     if opts["pairing"] not in PAIRINGS:
-        raise InputError(f"unknown pairing {opts['pairing']!r}: use one of {', '.join(PAIRINGS)}",
-                         "options.pairing")
+        raise InputError.of("arc_length.unknown_pairing",
+                            "options.pairing",
+                            pairing=opts['pairing'],
+                            pairings=', '.join(PAIRINGS))
     for name, minimum in (("bracket_max_s", 0.0), ("face_window_s", 0.0), ("time_uncertainty_s", 0.0),
                           ("max_gap_s", 0.0)):
         opts[name] = _number(opts, name, minimum)
     if not isinstance(opts["reject_outliers"], bool):
-        raise InputError("must be true or false", "options.reject_outliers")
+        raise InputError.of("type.bool", "options.reject_outliers")
     value = opts["reject_sigma"]
     if isinstance(value, bool) or not isinstance(value, int | float) or not 2.0 <= value <= 100.0:
-        raise InputError("must be a number from 2 to 100 (the k of |v| > k·s)", "options.reject_sigma")
+        raise InputError.of("arc_length.reject_sigma", "options.reject_sigma")
     opts["reject_sigma"] = float(value)
     if not isinstance(opts["reference_target"], str) or not opts["reference_target"].strip():
-        raise InputError("give the reference star's name, e.g. 'Polaris'", "options.reference_target")
+        raise InputError.of("arc_length.reference_target", "options.reference_target")
     if opts["fit_pointing_terms"] is not None:
         opts["fit_pointing_terms"] = _fit_terms(opts["fit_pointing_terms"])
     return opts, warnings
@@ -120,13 +121,13 @@ def _fit_terms(value) -> list[str]:
     if isinstance(value, str):
         value = value.split(",")
     if not isinstance(value, list | tuple) or not all(isinstance(t, str) for t in value):
-        raise InputError('give a list of term names, e.g. ["IE", "CA", "NPAE"]', field)
+        raise InputError.of("arc_length.terms_list", field)
     from .pointing_model import check_terms
 
     try:
         return list(check_terms(value))
     except InputError as exc:
-        raise InputError(exc.problems[0].message, field) from None
+        raise InputError([exc.problems[0].at(field)]) from None
 
 
 def _epoch(opts: dict) -> Time:
@@ -136,8 +137,7 @@ def _epoch(opts: dict) -> Time:
     except ValueError:
         when = None
     if value is None or when is None or when.tzinfo is None:
-        raise InputError("classic mode without UTC on the sightings needs the night's date here, "
-                         "as ISO 8601 UTC (e.g. '2024-03-01T20:00:00Z')", "options.epoch_utc")
+        raise InputError.of("arc_length.classic_needs_epoch", "options.epoch_utc")
     return Time(when.astimezone(UTC).replace(tzinfo=None), scale="utc")
 
 
@@ -205,17 +205,13 @@ class _Night:
         reps, rep_t = [], []
         for label, pos_list in groups.items():
             pos = np.array(pos_list, dtype=int)
-            span = float(np.ptp(self.t_s[pos])) if self.has_time else 0.0
-            if span > MAX_BURST_SPAN_S:
-                last = int(pos[int(np.argmax(self.t_s[pos]))])
-                raise InputError(f"burst {label!r} spans {span:.0f} s, more than {MAX_BURST_SPAN_S:g} s: a "
-                                 "burst is the frames of one pointing; give each pointing its own label",
-                                 f"sightings[{int(self.doc_index[last])}].burst")
+            if self.has_time:
+                frame_bursts.check_span(label, self.t_s[pos], self.doc_index[pos])
             rep = int(pos[0])
             for lon_name, lat_name in pairs:
                 lon, lat = getattr(self, lon_name), getattr(self, lat_name)
                 if lon is not None:
-                    lon[rep], lat[rep] = _mean_direction(lon[pos], lat[pos])
+                    lon[rep], lat[rep] = frame_bursts.mean_direction(lon[pos], lat[pos])
             self.t_s[rep] = float(np.mean(self.t_s[pos]))
             self.members[rep] = pos
             drop[pos[1:]] = True
@@ -231,13 +227,6 @@ class _Night:
         return build_units(self.order, self.key, self.is_ref, self.t_s, self.faces, self.labels, self.az,
                            self.doc_index, combine=only_face is None,
                            window_s=self.opts["face_window_s"], only_face=only_face)
-
-
-def _mean_direction(lon_rad: np.ndarray, lat_rad: np.ndarray) -> tuple[float, float]:
-    """The normalised mean of unit vectors (no azimuth wrap, exact at the zenith too)."""
-    c = np.cos(lat_rad)
-    x, y, z = np.mean(c * np.cos(lon_rad)), np.mean(c * np.sin(lon_rad)), np.mean(np.sin(lat_rad))
-    return float(np.arctan2(y, x) % (2 * np.pi)), float(np.arctan2(z, np.hypot(x, y)))
 
 
 def _ends(units, pairs: Pairs, lon, lat):
@@ -397,8 +386,7 @@ def reduce(doc: Document, ctx: ReductionContext) -> dict:
                  ctx.effective_catalog, site if mode == "compensated" else None, eop_override(doc),
                  ctx.eop_dir)
     if not scr.kept.any():
-        raise InputError("every pair was rejected as a blunder: check the targets, or reduce with "
-                         "options.reject_outliers = false to see the raw pairs", "sightings")
+        raise InputError.of("arc_length.all_pairs_rejected", "sightings")
     pairs = subset(every, scr.kept)
     ev = evaluate(night, units, pairs, mode)
     rows = pair_rows(night, units, pairs, ev)
@@ -560,7 +548,7 @@ def _faces(night: _Night, mode: str, ev_combined: dict, n: int, bad_doc: set[int
                                night.opts["bracket_max_s"], _unit_field(night, units))
             pairs = _without(night, units, pairs, bad_doc)
             if not len(pairs):
-                raise InputError("every pair of this face uses a rejected sighting", "sightings")
+                raise InputError.of("arc_length.face_all_rejected", "sightings")
         except InputError as exc:
             out[face] = {"pointing_error_arcsec": None, "sigma_arcsec": None, "n_pairs": 0,
                          "note": str(exc)}

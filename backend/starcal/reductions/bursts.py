@@ -61,12 +61,17 @@ def screen(labels: list[str], targets: list[str], az_deg: np.ndarray, el_deg: np
     first[g[::-1]] = np.arange(len(g))[::-1]
     for i in range(len(g)):
         if targets[i] != targets[first[g[i]]]:
-            raise InputError(f"burst {names[g[i]]!r} mixes {targets[first[g[i]]]!r} and {targets[i]!r}: "
-                             "a burst is the frames of one star", f"sightings[{sightings[i]}].burst")
+            raise InputError.of("bursts.mixed_targets",
+                                f"sightings[{sightings[i]}].burst",
+                                names=names[g[i]],
+                                targets=targets[first[g[i]]],
+                                targets_2=targets[i])
         if faces is not None and faces[i] != faces[first[g[i]]]:
-            raise InputError(f"burst {names[g[i]]!r} mixes face {faces[first[g[i]]]} and face {faces[i]}: "
-                             "a burst is the frames of one star on one face (give each face its own "
-                             "burst label)", f"sightings[{sightings[i]}].face")
+            raise InputError.of("bursts.mixed_faces",
+                                f"sightings[{sightings[i]}].face",
+                                names=names[g[i]],
+                                faces=faces[first[g[i]]],
+                                faces_2=faces[i])
     daz = (az_deg - az_deg[first][g] + 180.0) % 360.0 - 180.0
     de = el_deg - el_deg[first][g]
     x, y = daz * np.cos(np.radians(el_deg)) * 3600.0, de * 3600.0
@@ -132,3 +137,33 @@ def screen_document(doc: Document, rows: list[SightingIn], index: np.ndarray,
                      "rejected frames are left out of the reduction",
              "time_origin_utc": None if t0 is None else t0.isoformat()}
     return keep, block
+
+
+#: a burst is one pointing: its frames within this of each other (a tracker's burst lasts seconds)
+MAX_SPAN_S = 120.0
+
+
+def check_span(label: str, t_s: np.ndarray, doc_index: np.ndarray) -> None:
+    """Refuse a burst whose frames (instants ``t_s``, document indices ``doc_index``) span more
+    than :data:`MAX_SPAN_S`, naming its latest frame's ``burst`` field."""
+    span = float(np.ptp(t_s)) if len(t_s) else 0.0
+    if span > MAX_SPAN_S:
+        last = int(doc_index[int(np.argmax(t_s))])
+        raise InputError.of("bursts.span", f"sightings[{last}].burst", label=label, span=span,
+                            max_burst_span_s=MAX_SPAN_S)
+
+
+def mean_direction(lon_rad: np.ndarray, lat_rad: np.ndarray) -> tuple[float, float]:
+    """The normalised mean of unit vectors (no azimuth wrap, exact at the zenith too)."""
+    c = np.cos(lat_rad)
+    x, y, z = np.mean(c * np.cos(lon_rad)), np.mean(c * np.sin(lon_rad)), np.mean(np.sin(lat_rad))
+    return float(np.arctan2(y, x) % (2 * np.pi)), float(np.arctan2(z, np.hypot(x, y)))
+
+
+def groups(labels: list[str | None]) -> dict[str, np.ndarray]:
+    """Positions of each burst label's frames (first appearance order); unlabelled frames left out."""
+    out: dict[str, list[int]] = {}
+    for position, label in enumerate(labels):
+        if label is not None:
+            out.setdefault(label, []).append(position)
+    return {k: np.array(v, dtype=int) for k, v in out.items()}

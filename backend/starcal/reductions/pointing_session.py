@@ -4,7 +4,8 @@
   encoder Az/El;
 * a time-angle session (exchange document, ``method: "time_angle"``): ideal = each star's
   computed observed place (topocentric, refracted with the reading's meteo), raw = the
-  reading as entered — the residuals of :mod:`.time_angle`, reused as they are.
+  reading as entered — the residuals of :mod:`.time_angle`, reused as they are; a frame
+  burst is one point (its mean), so the formal errors count pointings, not frames.
 
 Both give the report of :meth:`.pointing_model.PointingFit.to_dict` plus ``source`` and
 ``provenance``. :func:`correct_document` applies a stored model to an exchange document,
@@ -66,15 +67,17 @@ def points_from_time_angle(doc: Document, ctx: ReductionContext) -> tuple[pm.Poi
     from . import time_angle
 
     if doc.method != "time_angle":
-        raise InputError(f"a pointing model is fitted to a time-angle session (exact UTC and a surveyed "
-                         f"site); this document's method is {doc.method!r}", "method")
+        raise InputError.of("pointing_session.time_angle_only", "method", method=doc.method)
     ta = time_angle.reduce(doc, ctx)
     rows = ta["sightings"]
     az = np.radians([r["computed_azimuth_deg"] for r in rows])
     el = np.radians([r["computed_elevation_deg"] for r in rows])
     raw_az = np.radians([r["azimuth_deg"] for r in rows])
     raw_el = np.radians([r["elevation_deg"] for r in rows])
-    data = pm.PointingData(az, el, raw_az, raw_el, [f"sightings[{r['sighting']}]" for r in rows])
+    # a frame burst is one point (time_angle: its mean), labelled by its burst
+    labels = [f"burst {r['burst']!r} (sightings[{r['sighting']}], {r['n_frames']} frames)" if "burst" in r
+              else f"sightings[{r['sighting']}]" for r in rows]
+    data = pm.PointingData(az, el, raw_az, raw_el, labels)
     face_r = {k: "face right: collimation, axis tilt and the vertical index change sign between faces; "
                  "the model is fitted to face-left readings (restore to include it anyway)"
               for k, r in enumerate(rows) if r.get("face") == "R"}
@@ -113,19 +116,17 @@ def fit_document(
 def check_model(model: Any, field: str = "pointing_model") -> dict[str, float]:
     """A stored model {term: arcsec} validated (InputError naming ``field``)."""
     if not isinstance(model, Mapping) or not model:
-        raise InputError("give the model as {term: value_arcsec}, e.g. {\"IA\": 1209.2, \"IE\": -12.5}",
-                         field)
+        raise InputError.of("pointing_session.model_object", field)
     out: dict[str, float] = {}
     for name, value in model.items():
         try:
             (key,) = pm.check_terms([name])
         except InputError as exc:
-            raise InputError(exc.problems[0].message, f"{field}.{name}") from None
+            raise InputError([exc.problems[0].at(f"{field}.{name}")]) from None
         if isinstance(value, bool) or not isinstance(value, int | float) or not np.isfinite(value):
-            raise InputError("must be a finite number of arcseconds", f"{field}.{name}")
+            raise InputError.of("pointing_session.value", f"{field}.{name}")
         if abs(value) > 3 * 3600:
-            raise InputError(f"{value:g}″ is over 3°: not a pointing-model term (values are arcseconds)",
-                             f"{field}.{name}")
+            raise InputError.of("pointing_session.too_large", f"{field}.{name}", value=value)
         out[key] = float(value)
     return out
 
@@ -137,19 +138,18 @@ def check_errors(errors: Any, field: str = "errors",
     if errors is None:
         return None
     if not isinstance(errors, Mapping):
-        raise InputError("give the errors as {term: sigma_arcsec or null}", field)
+        raise InputError.of("pointing_session.errors_object", field)
     out: dict[str, float | None] = {}
     for name, sigma in errors.items():
         try:
             (term,) = pm.check_terms([name])
         except InputError as exc:
-            raise InputError(exc.problems[0].message, f"{field}.{name}") from None
+            raise InputError([exc.problems[0].at(f"{field}.{name}")]) from None
         if terms is not None and term not in terms:
-            raise InputError(f"{term} has an error but no value in the model's terms", f"{field}.{name}")
+            raise InputError.of("pointing_session.error_without_value", f"{field}.{name}", term=term)
         if sigma is not None and (isinstance(sigma, bool) or not isinstance(sigma, int | float)
                                   or not np.isfinite(sigma) or sigma < 0):
-            raise InputError("must be a finite, non-negative number of arcseconds (or null)",
-                             f"{field}.{name}")
+            raise InputError.of("pointing_session.sigma", f"{field}.{name}")
         out[term] = None if sigma is None else float(sigma)
     return out
 

@@ -22,6 +22,7 @@ class ApiError(InputError):
         self.headers = headers
 
     @classmethod
+    # the HTTP status comes first: not a drop-in for InputError.of, so mypy's override check is moot
     def of(cls, status: int, code: str, where: str | None = None, /, *,  # type: ignore[override]
            headers: dict | None = None, **params: Any) -> ApiError:
         return cls(status, [Problem.of(code, where, **params)], headers)

@@ -3,6 +3,7 @@ PYTHON ?= python3
 VENV   := .venv
 BIN    := $(VENV)/bin
 STAMP  := $(VENV)/.installed
+NODE_STAMP := node_modules/.installed
 
 .PHONY: serve test lint bench clean
 
@@ -12,13 +13,18 @@ $(STAMP): pyproject.toml
 	$(BIN)/python -m pip install -q -e '.[dev]'
 	touch $(STAMP)
 
+$(NODE_STAMP): package.json package-lock.json  ## typescript and fake-indexeddb (frontend checks only)
+	npm ci --no-audit --no-fund
+	touch $(NODE_STAMP)
+
 serve: $(STAMP)  ## set up, then run StarCal on SQLite at http://127.0.0.1:8000
 	$(BIN)/starcal serve
 
 test: lint  ## set up, lint, then run the whole test suite
 	$(BIN)/python -m pytest -n 2 --dist loadfile $(PYTEST_ARGS)
 
-lint: $(STAMP)  ## ruff, and the import contracts of pyproject.toml (import-linter)
+lint: $(STAMP) $(NODE_STAMP)  ## tsc --checkJs of frontend/, ruff, and the import contracts (import-linter)
+	npx --no-install tsc -p tsconfig.json
 	$(BIN)/ruff check backend tests bench migrations scripts setup.py
 	$(BIN)/lint-imports
 
@@ -26,4 +32,4 @@ bench: $(STAMP)
 	for b in bench/*.py; do $(BIN)/python $$b || exit 1; done
 
 clean:
-	rm -rf $(VENV) starcal-data test-output
+	rm -rf $(VENV) node_modules starcal-data test-output

@@ -423,12 +423,15 @@ export function untranslatedKeys(lang = "zh-CN") {
   return Object.keys(TABLE.en).filter((k) => !(k in (TABLE[lang] || {})));
 }
 
-/** Translate every element under ``root`` that carries data-i18n* attributes. */
+/** Translate every element under ``root`` that carries data-i18n* attributes.
+ *  @param {ParentNode} [root] */
 export function applyI18n(root = document) {
-  for (const el of root.querySelectorAll("[data-i18n]")) el.textContent = t(el.dataset.i18n);
-  for (const el of root.querySelectorAll("[data-i18n-placeholder]")) el.placeholder = t(el.dataset.i18nPlaceholder);
-  for (const el of root.querySelectorAll("[data-i18n-title]")) el.title = t(el.dataset.i18nTitle);
-  for (const el of root.querySelectorAll("[data-i18n-aria-label]")) {
+  /** @param {string} sel @returns {HTMLElement[]} */
+  const all = (sel) => Array.from(root.querySelectorAll(sel));
+  for (const el of all("[data-i18n]")) el.textContent = t(el.dataset.i18n);
+  for (const el of all("[data-i18n-placeholder]")) /** @type {HTMLInputElement} */ (el).placeholder = t(el.dataset.i18nPlaceholder);
+  for (const el of all("[data-i18n-title]")) el.title = t(el.dataset.i18nTitle);
+  for (const el of all("[data-i18n-aria-label]")) {
     el.setAttribute("aria-label", t(el.dataset.i18nAriaLabel));
   }
 }

@@ -6,7 +6,7 @@
 // (plotly.js, 4.8 MB) come from the cache first and are refreshed in the background, so a
 // repeat visit does not wait for them and the review pages open offline after one visit.
 
-const CACHE = "starcal-field-v4";
+const CACHE = "starcal-field-v5";
 const SHELL = [
   "/", "/index.html", "/i18n.js", "/night.js", "/css/field.css", "/manifest.webmanifest", "/icon.svg",
   "/js/app.js", "/js/api.js", "/js/angles.js", "/js/clock.js", "/js/outbox.js", "/js/sync.js",

@@ -228,6 +228,7 @@ function initSetup() {
       ? { latitude_deg: registered.latitude_deg, longitude_deg: registered.longitude_deg,
         height_m: registered.height_m, approximate: registered.approximate }
       : { latitude_deg: lat, longitude_deg: lon, height_m: height, approximate: $("#setup-approx").checked };
+    /** @type {Record<string, any>} */
     const body = {
       method,
       title: [instrumentText, api.user()?.username].filter(Boolean).join(" · ") || null,
@@ -304,7 +305,7 @@ async function boot() {
   initObserve();
   initResults();
   initSubmit();
-  document.addEventListener("starcal:reduced", (ev) => renderResult(ev.detail));
+  document.addEventListener("starcal:reduced", (ev) => renderResult(/** @type {CustomEvent} */ (ev).detail));
   $("#sessions-refresh").addEventListener("click", () => refreshSessionList(show));
   for (const b of $$("#tabs button")) b.addEventListener("click", () => show(b.dataset.view));
   renderClock();

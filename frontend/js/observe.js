@@ -10,7 +10,7 @@
 import { t } from "../i18n.js";
 import * as api from "./api.js";
 import { formatDms } from "./angles.js";
-import { provisionalArc } from "./arcmath.js";
+import { isPolarisName, provisionalArc } from "./arcmath.js";
 import * as clock from "./clock.js";
 import { byCrossing, renderCrossings, renderReadingCheck, tickCrossings } from "./crossings.js";
 import * as outbox from "./outbox.js";
@@ -23,7 +23,6 @@ import { FROZEN, statusText } from "./submit.js";
 import { lastError, syncNow } from "./sync.js";
 import { $, banner, clearProblems, fmt, h, readValue, showProblems, table } from "./ui.js";
 
-const POLARIS = /^(polaris|hip\s*11767|α\s*umi|alpha\s*umi|alf\s*umi|1\s*umi|勾陈一)$/i;
 let mark = null; // {ms}
 let rows = []; // outbox records of the current session the server has not refused
 let allRows = []; // all of them, for the sightings table
@@ -45,7 +44,8 @@ function offerTarget(key, target) {
   offeredValue = input.value;
 }
 
-export const isPolaris = (target) => POLARIS.test(String(target || "").trim());
+/** The reference star of arc-length mode (one name list: arcmath.js). */
+export const isPolaris = isPolarisName;
 
 function rules() {
   const r = state.plan?.rules || {};
@@ -408,11 +408,11 @@ async function liveEa() {
 // --- shared entry ----------------------------------------------------------------------
 
 function setFace(face) {
-  for (const b of document.querySelectorAll(".face")) b.setAttribute("aria-pressed", String(b.dataset.face === face));
+  for (const b of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll(".face"))) b.setAttribute("aria-pressed", String(b.dataset.face === face));
 }
 
 function face() {
-  return document.querySelector(".face[aria-pressed='true']")?.dataset.face || "L";
+  return /** @type {HTMLElement|null} */ (document.querySelector(".face[aria-pressed='true']"))?.dataset.face || "L";
 }
 
 function renderMark() {
@@ -602,7 +602,7 @@ export function initObserve() {
     $("#remark-confirm").hidden = true;
     renderMark();
   });
-  for (const b of document.querySelectorAll(".face")) b.addEventListener("click", () => setFace(b.dataset.face));
+  for (const b of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll(".face"))) b.addEventListener("click", () => setFace(b.dataset.face));
   $("#save-sighting").addEventListener("click", () => saveSighting());
   $("#skip-star").addEventListener("click", () => {
     const e = arcExpected();

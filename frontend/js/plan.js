@@ -61,7 +61,7 @@ export function initPlan() {
     clearProblems(form);
     if (!state.session) return showProblems(form, [{ field: null, message: t("observe.no_session") }]);
     // GET with query parameters: the service worker caches the plan by its URL
-    const r = await api.call("GET", `/api/v1/planner?${new URLSearchParams(body())}`);
+    const r = await api.call("GET", `/api/v1/planner?${new URLSearchParams(/** @type {Record<string, any>} */ (body()))}`);
     if (!r.ok) {
       if (r.status === 0) banner(t("common.offline_needed"));
       return showProblems(form, r.problems);

@@ -22,6 +22,9 @@ export function h(tag, attrs = {}, ...children) {
   return el;
 }
 
+/** Fill a <table> with a header row and rows of cells (numbers right-aligned, null as "—").
+ * @param {HTMLElement} el @param {any[]} headers @param {{cells: any[]}[]} rows
+ * @param {(row: any, index: number) => string|null} [rowClass] */
 export function table(el, headers, rows, rowClass = () => "") {
   el.replaceChildren(
     h("thead", {}, h("tr", {}, headers.map((x) => h("th", {}, x)))),

@@ -1,5 +1,6 @@
 // Plotly figure builders: pure functions from report / history JSON to {data, layout}.
 // Every builder returns a fixed set of traces so the tests can count traces and points.
+import { isPolarisName } from "../js/arcmath.js";
 import { t } from "./common.js";
 
 const FLAG = { color: "#c0392b", symbol: "x", size: 10 };
@@ -32,7 +33,7 @@ export function pairGeometry(pair, sightings = []) {
   if (!s) {
     const when = pair.star_utc ? Date.parse(pair.star_utc) : NaN;
     s = sightings.find((x) => x.target === pair.target && Date.parse(x.utc) === when)
-      || sightings.find((x) => x.target === pair.target && !/polaris|HIP 11767/i.test(x.target));
+      || sightings.find((x) => x.target === pair.target && !isPolarisName(x.target));
   }
   return { az: s ? num(s.azimuth_deg) : null, el: s ? num(s.elevation_deg) : null };
 }
@@ -194,7 +195,10 @@ export function groupDeviations(report) {
     dlat_arcsec: lat === null || num(g.latitude_deg) === null ? null : (g.latitude_deg - lat) * 3600 }));
 }
 
-/** Control chart: values with σ error bars, mean, mean ± 2σ and mean ± 3σ (4 traces). */
+/** Control chart: values with σ error bars, mean, mean ± 2σ and mean ± 3σ (4 traces).
+ * @param {Record<string, any>[]} points @param {any} limits
+ * @param {{x?: string, y?: string, sigma?: string, title?: string, yTitle?: string, name?: string,
+ *          text?: (p: Record<string, any>) => string}} [options] */
 export function controlChart(points, limits, { x = "at", y, sigma, title, yTitle, name, text } = {}) {
   const xs = points.map((p) => p[x]);
   const span = xs.length ? [xs[0], xs[xs.length - 1]] : [];

@@ -1,7 +1,7 @@
 // Shared helpers of the review pages: messages, API calls with the stored token, small DOM tools.
+import { ApiError, forgetLogin, keepLogin, me, request, signIn, token } from "../js/api.js";
 import { MESSAGES } from "./messages.js";
 
-const TOKEN_KEYS = ["starcal.token"];
 let i18n = null;
 let lang = "en";
 
@@ -46,65 +46,21 @@ export function languageSwitch() {
   return sel;
 }
 
-export function getToken() {
-  for (const k of TOKEN_KEYS) {
-    const v = localStorage.getItem(k);
-    if (v) return v;
-  }
-  return null;
-}
+/** The kept bearer token (the one store of frontend/js/api.js: one sign-in serves both apps). */
+export const getToken = token;
 
-/** Keep the token where the field app keeps it (frontend/js/api.js), so one sign-in serves both. */
-export function setToken(token, username) {
-  localStorage.setItem("starcal.token", token);
-  localStorage.setItem("starcal.user", JSON.stringify({ username }));
+/** Keep the token where the field app keeps it, so one sign-in serves both.
+ *  @param {string} accessToken @param {string} username */
+export function setToken(accessToken, username) {
+  keepLogin(accessToken, username);
 }
 
 export function signOut() {
-  localStorage.removeItem("starcal.token");
-  localStorage.removeItem("starcal.user");
+  forgetLogin();
   location.reload();
 }
 
-export class ApiError extends Error {
-  constructor(status, detail) {
-    const msg = Array.isArray(detail)
-      ? detail.map((d) => (d.field ? `${d.field}: ${d.message}` : d.message || JSON.stringify(d))).join("; ")
-      : String(detail);
-    super(msg);
-    this.status = status;
-    this.detail = detail;
-  }
-}
-
-export async function api(path, { method = "GET", body, form } = {}) {
-  const headers = { Accept: "application/json" };
-  const token = getToken();
-  if (token) headers.Authorization = `Bearer ${token}`;
-  let payload;
-  if (form) {
-    payload = new URLSearchParams(form);
-  } else if (body !== undefined) {
-    headers["Content-Type"] = "application/json";
-    payload = JSON.stringify(body);
-  }
-  const res = await fetch(path, { method, headers, body: payload });
-  const text = await res.text();
-  let data = null;
-  try { data = text ? JSON.parse(text) : null; } catch (_e) { data = text; }
-  if (!res.ok) throw new ApiError(res.status, (data && data.detail) || res.statusText);
-  return data;
-}
-
-export async function login(username, password) {
-  const tok = await api("/api/v1/auth/token", { method: "POST", form: { username, password } });
-  setToken(tok.access_token, username);
-  return tok;
-}
-
-export async function me() {
-  try { return await api("/api/v1/auth/me"); } catch (_e) { return null; }
-}
+export { ApiError, me, request as api, signIn as login };
 
 export function el(tag, attrs = {}, ...children) {
   const node = document.createElement(tag);
@@ -151,7 +107,7 @@ export function loginForm(container) {
     form.addEventListener("submit", async (ev) => {
       ev.preventDefault();
       try {
-        await login(user.value, pass.value);
+        await signIn(user.value, pass.value);
         form.remove();
         resolve();
       } catch (e) {

@@ -88,7 +88,7 @@ async function renderView(view, st) {
 async function start() {
   await initI18n();
   document.title = `StarCal — ${t("review.title")}`;
-  for (const n of document.querySelectorAll("[data-i18n]")) n.textContent = t(n.dataset.i18n);
+  for (const n of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll("[data-i18n]"))) n.textContent = t(n.dataset.i18n);
   document.getElementById("lang").append(languageSwitch());
   const st = stateFromUrl();
   try {
@@ -104,7 +104,7 @@ async function start() {
       delete st.instrument_id;
       delete st.observer_id;
       st[key] = String(id);
-      for (const b of main.querySelectorAll(".picker button")) {
+      for (const b of /** @type {NodeListOf<HTMLElement>} */ (main.querySelectorAll(".picker button"))) {
         b.setAttribute("aria-pressed", String(b.dataset.id === String(id)
           && key === (b.dataset.kind === "instrument" ? "instrument_id" : "observer_id")));
       }

@@ -84,7 +84,7 @@ async function download(link) {
 }
 
 document.addEventListener("click", (ev) => {
-  const link = ev.target.closest?.("a[href]");
+  const link = /** @type {HTMLAnchorElement|null} */ (/** @type {Element} */ (ev.target).closest?.("a[href]"));
   if (!link || ev.defaultPrevented || ev.button !== 0 || ev.metaKey || ev.ctrlKey) return;
   if (!new URL(link.href, location.href).pathname.startsWith(EXPORTS)) return;
   ev.preventDefault();

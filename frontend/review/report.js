@@ -73,7 +73,7 @@ async function historyReport() {
 async function start() {
   document.getElementById("print").addEventListener("click", () => window.print());
   await initI18n();
-  for (const n of document.querySelectorAll("[data-i18n]")) n.textContent = t(n.dataset.i18n);
+  for (const n of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll("[data-i18n]"))) n.textContent = t(n.dataset.i18n);
   document.getElementById("lang").append(languageSwitch());
   try {
     if (params.get("session")) await sessionReport(Number(params.get("session")));

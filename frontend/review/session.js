@@ -95,7 +95,7 @@ async function render() {
 
 async function start() {
   await initI18n();
-  for (const n of document.querySelectorAll("[data-i18n]")) n.textContent = t(n.dataset.i18n);
+  for (const n of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll("[data-i18n]"))) n.textContent = t(n.dataset.i18n);
   document.getElementById("lang").append(languageSwitch());
   try {
     await render();

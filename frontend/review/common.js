@@ -46,6 +46,23 @@ export function languageSwitch() {
   return sel;
 }
 
+const NIGHT_KEY = "starcal.night"; // the field app's key (frontend/night.js reads it before the first paint)
+
+/** The review pages' own night switch: the whole page through the red night filter, kept where
+ *  the field app keeps its choice, so both apps stay dark (or light) together. */
+export function nightSwitch() {
+  const on = () => document.documentElement.classList.contains("night");
+  const btn = el("button", { type: "button", id: "night-toggle", class: "secondary toggle no-print", "aria-pressed": String(on()) },
+    t("review.night"));
+  btn.addEventListener("click", () => {
+    const next = !on();
+    document.documentElement.classList.toggle("night", next);
+    btn.setAttribute("aria-pressed", String(next));
+    try { localStorage.setItem(NIGHT_KEY, next ? "1" : "0"); } catch (_e) { /* private mode: this page only */ }
+  });
+  return btn;
+}
+
 /** The kept bearer token (the one store of frontend/js/api.js: one sign-in serves both apps). */
 export const getToken = token;
 

@@ -1,6 +1,6 @@
 // History dashboard: pick an instrument or an observer (click 1) and read the verdict,
 // the control charts, the change band, pre/post pairs and validity; print the proof (click 2).
-import { api, el, initI18n, languageSwitch, me, showError, signOut, t, withLogin } from "./common.js";
+import { api, el, initI18n, languageSwitch, nightSwitch, me, showError, signOut, t, withLogin } from "./common.js";
 import { campaignsTable, expiryTable, nameOf, peCharts, pointingCharts, sessionsTable, verdictCard } from "./historyview.js";
 
 const main = document.getElementById("main");
@@ -89,7 +89,7 @@ async function start() {
   await initI18n();
   document.title = `StarCal — ${t("review.title")}`;
   for (const n of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll("[data-i18n]"))) n.textContent = t(n.dataset.i18n);
-  document.getElementById("lang").append(languageSwitch());
+  document.getElementById("lang").append(languageSwitch(), " ", nightSwitch());
   const st = stateFromUrl();
   try {
     const facets = await withLogin(main, () => api("/api/v1/history/facets"));

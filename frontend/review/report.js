@@ -1,7 +1,7 @@
 // Printable calibration report: one session (?session=ID) or the history of an instrument or
 // an observer (?instrument_id=…, ?observer_id=…, with the dashboard's filters). Charts are
 // drawn static so that print / page.pdf gives a clean PDF (review.css @media print).
-import { api, el, fmt, initI18n, languageSwitch, showError, t, table2, withLogin } from "./common.js";
+import { api, el, fmt, initI18n, languageSwitch, nightSwitch, showError, t, table2, withLogin } from "./common.js";
 import { campaignsTable, expiryTable, nameOf, peCharts, peTables, pointingCharts, pointingTables, verdictCard } from "./historyview.js";
 import { headerFacts, instrumentName, provenanceBlock, renderPointingModel, renderResults, sightingsTable } from "./sessionview.js";
 
@@ -74,7 +74,7 @@ async function start() {
   document.getElementById("print").addEventListener("click", () => window.print());
   await initI18n();
   for (const n of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll("[data-i18n]"))) n.textContent = t(n.dataset.i18n);
-  document.getElementById("lang").append(languageSwitch());
+  document.getElementById("lang").append(languageSwitch(), " ", nightSwitch());
   try {
     if (params.get("session")) await sessionReport(Number(params.get("session")));
     else await historyReport();

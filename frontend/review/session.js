@@ -1,7 +1,7 @@
 // Session review page: the session's two verdicts, results and charts, rule checks, rejected
 // readings, sightings with exclusions (supervisors exclude / restore with a reason), the
 // supervisor's approve/return with a comment, the audit trail, exports and the report link.
-import { api, el, initI18n, languageSwitch, showError, signOut, t, table2, withLogin } from "./common.js";
+import { api, el, initI18n, languageSwitch, nightSwitch, showError, signOut, t, table2, withLogin } from "./common.js";
 import { headerFacts, provenanceBlock, renderPointingModel, renderResults, sightingsTable } from "./sessionview.js";
 import { exclusionControls, sessionVerdicts } from "./sessionchecks.js";
 
@@ -96,7 +96,7 @@ async function render() {
 async function start() {
   await initI18n();
   for (const n of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll("[data-i18n]"))) n.textContent = t(n.dataset.i18n);
-  document.getElementById("lang").append(languageSwitch());
+  document.getElementById("lang").append(languageSwitch(), " ", nightSwitch());
   try {
     await render();
   } catch (e) {

@@ -63,3 +63,36 @@ def test_night_mode_leaks_no_light_on_field_and_review_pages(new_context, server
     sign_in(page, f"/review/session.html?id={seeded.arc_sessions[0]}", seeded.supervisor)
     page.wait_for_selector(".js-plotly-plot")
     _check(page, test_output / "night-review-session.png")
+
+
+def test_review_pages_have_their_own_night_switch(new_context, server_url, api_client, make_user, api_token,
+                                                  test_output):
+    """A reviewer who never opened the field app turns night on from the review page itself: the
+    dashboard, the session page (plotly charts, audit table) and the report go dark and stay dark
+    across pages and a reload; turned off, the same pages are bright again (the check can fail)."""
+    seeded = seeded_once(server_url, api_client, make_user, api_token)
+    page = new_context(viewport=LANDSCAPE).new_page()
+    sign_in(page, "/review/index.html", seeded.supervisor)
+    page.click(f"#pick-instrument button[data-id='{seeded.instrument_id}']")
+    page.wait_for_selector(".js-plotly-plot")
+    day = _check(page, test_output / "review-day-history.png", night=False)
+    assert day.near_white > 0 and day.max_blue > 200
+    assert page.get_attribute("#night-toggle", "aria-pressed") == "false"
+    page.click("#night-toggle")
+    page.wait_for_selector("html.night #night-toggle[aria-pressed='true']")
+    _check(page, test_output / "night-review-switch-history.png")
+    sid = seeded.arc_sessions[0]
+    sign_in(page, f"/review/session.html?id={sid}", seeded.supervisor)
+    page.wait_for_selector("html.night #night-toggle[aria-pressed='true']")
+    page.wait_for_selector(".js-plotly-plot")
+    page.wait_for_selector("#audit-table")
+    _check(page, test_output / "night-review-switch-session.png")
+    sign_in(page, f"/review/report.html?session={sid}", seeded.supervisor)
+    page.reload()
+    page.wait_for_selector("body[data-ready='1']")
+    page.wait_for_selector("html.night #night-toggle[aria-pressed='true']")
+    _check(page, test_output / "night-review-switch-report.png")
+    page.click("#night-toggle")
+    page.wait_for_selector("html:not(.night) #night-toggle[aria-pressed='false']")
+    report_day = _check(page, test_output / "review-day-report.png", night=False)
+    assert report_day.near_white > 0

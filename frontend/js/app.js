@@ -11,6 +11,7 @@ import { initPlan, refreshPlan } from "./plan.js";
 import { initNetStatus, probe, render as renderNet } from "./netstatus.js";
 import { initRegistry, loadRegistry, pickedIds, pickedSite, renderRegistry } from "./registry.js";
 import { refreshSessionList } from "./sessionlist.js";
+import { arcMode } from "./pairguard.js";
 import { addPending, noteFor } from "./sessions.js";
 import { resetSession, save, state } from "./state.js";
 import { initSubmit, refreshSubmit } from "./submit.js";
@@ -154,8 +155,9 @@ function refreshSetup() {
   const user = api.user();
   $("#setup-observer").value = user?.username || "";
   const s = state.session;
-  $("#current-session").textContent = s
-    ? t("setup.current", { id: s.id ?? t("setup.pending_id"), method: t(`setup.method.${s.method}`) }) : "";
+  const method = s && (s.method === "arc_length"
+    ? `${t("setup.method.arc_length")} · ${t(`mode.${arcMode(s)}`)}` : t(`setup.method.${s.method}`));
+  $("#current-session").textContent = s ? t("setup.current", { id: s.id ?? t("setup.pending_id"), method }) : "";
   $("#setup-start").textContent = s ? t("setup.new") : t("setup.start");
   if (s) {
     document.body.dataset.method = s.method;
@@ -235,6 +237,9 @@ function initSetup() {
       ...(registered ? {} : { site }), // a registered site goes by its id (pickedIds)
       ...pickedIds(),
       ...meteo,
+      // arc length: the reduction mode the crew chose, kept in the session's options (and so
+      // in a session created offline, whose body waits in the pending list)
+      ...(method === "arc_length" ? { options: { mode: $("#setup-arc-mode").value } } : {}),
     };
     const key = outbox.uuid();
     body.notes = noteFor(key);
@@ -246,7 +251,8 @@ function initSetup() {
     }
     if (r.status === 0) addPending(key, body); // offline: created on the server by the next sync
     const id = r.ok ? r.data.id : null;
-    resetSession({ key, id, method, title: body.title, site, meteo, created_ms: Date.now(), started_at: body.started_at, status: "draft" });
+    resetSession({ key, id, method, title: body.title, site, meteo, options: body.options || {},
+      created_ms: Date.now(), started_at: body.started_at, status: "draft" });
     document.body.dataset.method = method;
     banner(id === null ? t("setup.pending") : t("setup.started", { id }));
     show(id === null ? "observe" : "plan");

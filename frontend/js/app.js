@@ -1,6 +1,7 @@
 // StarCal field app: start-up, header (network, unsynced count, clock, language, night mode),
 // sign-in, session setup and the stored result. Planning is in plan.js, observing in observe.js.
 
+import { label } from "../enums.js";
 import { LANGUAGES, applyI18n, getLanguage, setLanguage, t } from "../i18n.js";
 import * as api from "./api.js";
 import { formatDms, parseAngle } from "./angles.js";
@@ -156,7 +157,7 @@ function refreshSetup() {
   $("#setup-observer").value = user?.username || "";
   const s = state.session;
   const method = s && (s.method === "arc_length"
-    ? `${t("setup.method.arc_length")} · ${t(`mode.${arcMode(s)}`)}` : t(`setup.method.${s.method}`));
+    ? `${t("setup.method.arc_length")} · ${label("mode", arcMode(s))}` : t(`setup.method.${s.method}`));
   $("#current-session").textContent = s ? t("setup.current", { id: s.id ?? t("setup.pending_id"), method }) : "";
   $("#setup-start").textContent = s ? t("setup.new") : t("setup.start");
   if (s) {

@@ -1,5 +1,6 @@
 // Plotly figure builders: pure functions from report / history JSON to {data, layout}.
 // Every builder returns a fixed set of traces so the tests can count traces and points.
+import { plotlyLocale } from "../enums.js";
 import { isPolarisName } from "../js/arcmath.js";
 import { t } from "./common.js";
 
@@ -254,7 +255,7 @@ export function changeChart(changes, title) {
 /** Draw a figure into a div (Plotly from /vendor/plotly.min.js). */
 export async function draw(div, fig, { staticPlot = false } = {}) {
   const Plotly = window.Plotly;
-  await Plotly.newPlot(div, fig.data, fig.layout, { responsive: !staticPlot, staticPlot, displaylogo: false });
+  await Plotly.newPlot(div, fig.data, fig.layout, { responsive: !staticPlot, staticPlot, displaylogo: false, ...plotlyLocale() });
   return div;
 }
 

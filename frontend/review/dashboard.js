@@ -1,5 +1,6 @@
 // History dashboard: pick an instrument or an observer (click 1) and read the verdict,
 // the control charts, the change band, pre/post pairs and validity; print the proof (click 2).
+import { label } from "../enums.js";
 import { api, el, initI18n, languageSwitch, nightSwitch, me, showError, signOut, t, withLogin } from "./common.js";
 import { campaignsTable, expiryTable, nameOf, peCharts, pointingCharts, sessionsTable, verdictCard } from "./historyview.js";
 
@@ -95,7 +96,7 @@ async function start() {
     const facets = await withLogin(main, () => api("/api/v1/history/facets"));
     const user = await me();
     if (user) {
-      document.getElementById("who").append(`${user.username} (${user.role}) `,
+      document.getElementById("who").append(`${user.username} (${label("role", user.role)}) `,
         el("button", { type: "button", class: "secondary", id: "sign-out", onclick: signOut }, t("review.logout")));
     }
     const view = el("section", { id: "view" });

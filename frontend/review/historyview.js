@@ -1,4 +1,5 @@
 // History views shared by the dashboard and the printable history report.
+import { label } from "../enums.js";
 import { el, fmt, passFail, t, table2 } from "./common.js";
 import { changeChart, controlChart, draw } from "./charts.js";
 
@@ -183,9 +184,9 @@ export function sessionsTable(pointing, pe) {
   return el("section", { id: "sessions" }, el("h2", {}, t("review.sessions")),
     table2([t("review.date"), t("review.method"), t("review.observer"), t("review.instrument"), t("review.status"),
       t("review.verdict_spec"), t("review.verdict_control"), ""],
-      latest.map((p) => ({ attrs: { dataset: { session: String(p.session_id) } }, cells: [p.at.slice(0, 16).replace("T", " "), p.method,
+      latest.map((p) => ({ attrs: { dataset: { session: String(p.session_id) } }, cells: [p.at.slice(0, 16).replace("T", " "), label("method", p.method),
         nameOf(pointing.names, "observers", p.observer_id) || p.observer_id,
-        nameOf(pointing.names, "instruments", p.instrument_id), p.status, verdictBadge("spec", p.spec),
+        nameOf(pointing.names, "instruments", p.instrument_id), label("status", p.status), verdictBadge("spec", p.spec),
         verdictBadge("control", p.control), el("a", { href: `session.html?id=${p.session_id}` }, t("review.open"))] })),
       { id: "sessions-table" }));
 }

@@ -1,6 +1,7 @@
 // Printable calibration report: one session (?session=ID) or the history of an instrument or
 // an observer (?instrument_id=…, ?observer_id=…, with the dashboard's filters). Charts are
 // drawn static so that print / page.pdf gives a clean PDF (review.css @media print).
+import { label } from "../enums.js";
 import { api, el, fmt, initI18n, languageSwitch, nightSwitch, showError, t, table2, withLogin } from "./common.js";
 import { campaignsTable, expiryTable, nameOf, peCharts, peTables, pointingCharts, pointingTables, verdictCard } from "./historyview.js";
 import { headerFacts, instrumentName, provenanceBlock, renderPointingModel, renderResults, sightingsTable } from "./sessionview.js";
@@ -18,7 +19,7 @@ async function sessionReport(id) {
   const s = bundle.session;
   document.title = `StarCal — ${t("review.report_title")} #${id}`;
   const body = el("article", { id: "report" },
-    el("h1", { id: "report-title" }, `${t("review.report_title")} — ${instrumentName(bundle.names)} — ${s.method}`),
+    el("h1", { id: "report-title" }, `${t("review.report_title")} — ${instrumentName(bundle.names)} — ${label("method", s.method)}`),
     headerFacts(bundle));
   main.replaceChildren(body);
   await renderResults(body, bundle, { staticPlot: true });

@@ -1,5 +1,6 @@
 // What the session page and the printable report share: summary numbers, charts per method,
 // rule checks, sightings with exclusions, rejected points and provenance.
+import { label } from "../enums.js";
 import { api, el, fmt, passFail, t, table2 } from "./common.js";
 import { arcLengthFigures, draw, equalAltitudeFigures, groupDeviations, pairFlag, pointingModelFigures,
   timeAngleFigures, timeAngleRows } from "./charts.js";
@@ -16,18 +17,18 @@ export function headerFacts(bundle) {
   const site = n.site ? `${n.site.name} (${fmt(n.site.latitude_deg, 4)}°, ${fmt(n.site.longitude_deg, 4)}°)` : "—";
   return el("dl", { class: "kv", id: "facts" },
     el("dt", {}, t("review.session")), el("dd", {}, `#${s.id} ${s.title || ""}`),
-    el("dt", {}, t("review.method")), el("dd", { id: "fact-method" }, s.method),
+    el("dt", {}, t("review.method")), el("dd", { id: "fact-method", dataset: { value: s.method } }, label("method", s.method)),
     el("dt", {}, t("review.instrument")), el("dd", { id: "fact-instrument" }, instrumentName(n)),
     el("dt", {}, t("review.observer")), el("dd", { id: "fact-observer" }, n.observer || s.observer),
     el("dt", {}, t("review.site")), el("dd", { id: "fact-site" }, site),
     el("dt", {}, t("review.date")), el("dd", {}, (s.started_at || s.created_at || "").replace("T", " ").slice(0, 19)),
-    el("dt", {}, t("review.status")), el("dd", {}, el("span", { class: `status-badge ${s.status}`, id: "status" }, s.status)),
+    el("dt", {}, t("review.status")), el("dd", {}, el("span", { class: `status-badge ${s.status}`, id: "status", dataset: { value: s.status } }, label("status", s.status))),
     s.reviewed_at ? [el("dt", {}, t("review.approved_by")),
       el("dd", { id: "reviewed" }, `${n.reviewer || ""} ${s.reviewed_at.slice(0, 16).replace("T", " ")} — ${s.review_comment || ""}`)] : null,
     approvedFacts(bundle),
     s.register_changed ? [el("dt", {}, t("review.register")),
       el("dd", { id: "register-changed", class: "status-expiring" }, t("review.register_changed"))] : null,
-    n.campaign ? [el("dt", {}, t("review.campaign")), el("dd", {}, `${n.campaign.name} (${n.campaign.phase || ""})`)] : null);
+    n.campaign ? [el("dt", {}, t("review.campaign")), el("dd", {}, `${n.campaign.name} (${label("phase", n.campaign.phase)})`)] : null);
 }
 
 /** The reduction version and report SHA-256 an approval pinned (none before approval). */
@@ -46,7 +47,7 @@ function resultFacts(report) {
     add(t("review.pointing_error"), `${fmt(report.pointing_error_arcsec, 2)}″`, "res-delta");
     add("σ", `${fmt(report.sigma_arcsec, 2)}″`, "res-sigma");
     add(t("review.n_pairs"), String(report.n_pairs), "res-n");
-    add(t("review.mode"), report.mode, "res-mode");
+    add(t("review.mode"), label("mode", report.mode), "res-mode");
   } else if (report.method === "time_angle") {
     add("ΔA·cosE", `${fmt(report.mean_daz_cos_el_arcsec, 2)}″ ± ${fmt(report.sigma_daz_cos_el_arcsec, 2)}″`, "res-daz");
     add("ΔE", `${fmt(report.mean_del_arcsec, 2)}″ ± ${fmt(report.sigma_del_arcsec, 2)}″`, "res-del");

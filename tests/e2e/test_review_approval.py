@@ -58,7 +58,7 @@ def test_supervisor_approves_with_comment(new_context, seeded, server_url, api_t
     assert page.locator("#status").inner_text() == "approved"
     assert comment in page.locator("#reviewed").inner_text()
     audit = page.locator("#audit-table").inner_text()
-    assert "status:approved" in audit and comment in audit and seeded.supervisor[0] in audit
+    assert "status → approved" in audit and comment in audit and seeded.supervisor[0] in audit
     page.screenshot(path=str(test_output / "review-approval-supervisor.png"), full_page=True)
     # approved results are immutable: no second decision, no edit, no new reduction
     r = httpx.post(f"{server_url}/api/v1/review/sessions/{sid}/decision",
@@ -72,7 +72,7 @@ def test_supervisor_approves_with_comment(new_context, seeded, server_url, api_t
     page2 = new_context(viewport=DESK).new_page()
     sign_in(page2, f"/review/session.html?id={sid}", seeded.observer)
     assert page2.locator("#immutable").is_visible()
-    assert "status:approved" in page2.locator("#audit-table").inner_text()
+    assert "status → approved" in page2.locator("#audit-table").inner_text()
     # what was approved: the reduction version and the SHA-256 of its report, as stored
     pinned = httpx.get(f"{server_url}/api/v1/sessions/{sid}", headers=h).json()
     assert pinned["approved_reduction_version"] == 1 and len(pinned["approved_report_sha256"]) == 64

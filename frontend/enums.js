@@ -62,6 +62,10 @@ const WORDS = {
     following: ["following", "后向"],
   },
   face: { L: ["L", "盘左"], R: ["R", "盘右"] },
+  unit: {
+    arcsec: ["″", "″"], s: ["s", "秒"], min: ["min", "分钟"], months: ["months", "月"], nights: ["nights", "夜"],
+    sightings: ["sightings", "次观测"], stars: ["stars", "颗星"], groups: ["groups", "组"], fraction: ["fraction", "比例"],
+  },
   phase: { pre: ["before", "检校前"], post: ["after", "检校后"] },
 };
 

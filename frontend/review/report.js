@@ -28,7 +28,7 @@ async function sessionReport(id) {
     el("h2", {}, t("review.audit")),
     table2([t("review.when"), t("review.who"), t("review.what")],
       bundle.audit.filter((e) => e.entity === "sessions").map((e) => ({ cells: [e.at.replace("T", " ").slice(0, 19), e.username,
-        `${e.action}${e.after && e.after.review_comment ? ` — ${e.after.review_comment}` : ""}`] })), { id: "report-audit" }),
+        `${label("action", e.action)}${e.after && e.after.review_comment ? ` — ${e.after.review_comment}` : ""}`] })), { id: "report-audit" }),
     el("h2", {}, t("review.sightings")), sightingsTable(bundle.sightings),
     footer(`${t("review.session")} #${id} · ${t("review.software")} ${bundle.software_version}`));
 }

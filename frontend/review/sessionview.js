@@ -72,7 +72,7 @@ export function checksTable(report) {
   return table2([t("review.rule"), t("review.group"), t("review.value"), t("review.limit"), "", t("review.result")],
     checks.map((c) => ({ attrs: { class: c.passed ? "" : "rejected", dataset: { rule: c.rule } },
       cells: [el("span", { title: c.text || "" }, c.rule), c.group ?? "", typeof c.value === "number" ? fmt(c.value, 3) : String(c.value),
-        lim(c), c.unit || "", passFail(c.passed)] })), { id: "checks-table" });
+        lim(c), label("unit", c.unit), passFail(c.passed)] })), { id: "checks-table" });
 }
 
 function flaggedList(report) {

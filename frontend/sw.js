@@ -1,9 +1,13 @@
 // StarCal field service worker: the app shell, the plan (GET /api/v1/planner?...) and the
 // catalog subset it carries are kept in Cache Storage, so the app opens and works offline.
-// Strategy: network first (fresh when the server answers), the cached copy when it does not.
+// Strategy: pages (navigations) and the API answers kept here go network first (fresh when the
+// server answers, the cached copy when it does not); the app's own scripts, styles and images
+// come from the cache at once and are refreshed in the background (stale-while-revalidate), so a
+// repeat visit over a slow link does not wait a round trip per module; a new version is used
+// from the next visit on, and a new CACHE name drops every old file at activation.
 // Sightings never pass through here: they wait in the IndexedDB outbox (js/outbox.js).
 // The review pages (/review/...) are kept the same way once visited, and /vendor/ files
-// (plotly.js, 4.8 MB) come from the cache first and are refreshed in the background, so a
+// (plotly-basic.min.js, 1.19 MB) come from the cache first and are refreshed in the background, so a
 // repeat visit does not wait for them and the review pages open offline after one visit.
 
 const CACHE = "starcal-field-v5";
@@ -21,9 +25,12 @@ const REVIEW = [
   "/review/", "/review/index.html", "/review/session.html", "/review/report.html", "/review/review.css",
   "/review/common.js", "/review/messages.js", "/review/charts.js", "/review/dashboard.js", "/review/historyview.js",
   "/review/session.js", "/review/sessionview.js", "/review/report.js", "/review/downloads.js", "/review/offline.js",
-  "/vendor/plotly.min.js",
+  "/vendor/plotly-basic.min.js",
 ];
 const CACHED_API = ["/api/v1/planner", "/api/v1/instruments", "/api/v1/sites", "/api/v1/base-points"];
+// the review pages' data (a signed-in reviewer's own answers, by URL): network first, the last
+// answer when offline; removed from the cache at sign-out (js/api.js forgetLogin)
+const PRIVATE_API = ["/api/v1/review/", "/api/v1/history/", "/api/v1/auth/me"];
 
 self.addEventListener("install", (event) => {
   event.waitUntil(caches.open(CACHE)
@@ -57,18 +64,33 @@ async function networkFirst(request, cacheKey) {
   }
 }
 
-async function cacheFirst(request, event) {
+/** The cached copy at once; the refresh from the network a few seconds later, so it does not
+ *  queue in front of the page's own requests on a slow link (the copy is ETag-revalidated). */
+async function cacheFirst(request, event, refreshAfterMs = 4000) {
   const cache = await caches.open(CACHE);
   const hit = await cache.match(request, { ignoreVary: true });
-  const refresh = fetch(request).then((response) => {
+  const refresh = () => fetch(request).then((response) => {
     if (response.ok) return cache.put(request, response.clone()).then(() => response);
     return response;
   });
   if (hit) {
-    event.waitUntil(refresh.catch(() => {}));
+    event.waitUntil(new Promise((resolve) => { setTimeout(resolve, refreshAfterMs); }).then(refresh).catch(() => {}));
     return hit;
   }
-  return refresh;
+  return refresh();
+}
+
+/** A review page (a static template; its data comes from the API): the kept copy at once
+ *  (whatever its ?id=), refreshed in the background; the network the first time. */
+async function reviewPage(request, event) {
+  const cache = await caches.open(CACHE);
+  const url = new URL(request.url);
+  const key = url.pathname === "/review/" ? "/review/index.html" : url.pathname;
+  const hit = await cache.match(key, { ignoreVary: true });
+  if (!hit) return networkFirst(request);
+  event.waitUntil(new Promise((resolve) => { setTimeout(resolve, 4000); })
+    .then(() => fetch(key)).then((r) => (r.ok ? cache.put(key, r) : undefined)).catch(() => {}));
+  return hit;
 }
 
 self.addEventListener("fetch", (event) => {
@@ -77,11 +99,21 @@ self.addEventListener("fetch", (event) => {
   const url = new URL(request.url);
   if (url.origin !== self.location.origin) return;
   if (url.pathname.startsWith("/api/")) {
-    if (CACHED_API.some((p) => url.pathname === p)) event.respondWith(networkFirst(request));
+    if (CACHED_API.some((p) => url.pathname === p) || PRIVATE_API.some((p) => url.pathname.startsWith(p))) {
+      event.respondWith(networkFirst(request));
+    }
     return;
   }
   if (url.pathname.startsWith("/vendor/swagger-ui")) return;
   if (url.pathname.startsWith("/vendor/")) {
+    event.respondWith(cacheFirst(request, event));
+    return;
+  }
+  if (request.mode === "navigate" && url.pathname.startsWith("/review/")) {
+    event.respondWith(reviewPage(request, event));
+    return;
+  }
+  if (request.mode !== "navigate" && ["script", "style", "image", "manifest"].includes(request.destination)) {
     event.respondWith(cacheFirst(request, event));
     return;
   }

@@ -37,9 +37,22 @@ export function keepLogin(accessToken, username) {
   localStorage.setItem(USER_KEY, JSON.stringify({ username }));
 }
 
-export function forgetLogin() {
+/** The review data the service worker keeps for offline visits (sw.js PRIVATE_API). */
+const PRIVATE_API = ["/api/v1/review/", "/api/v1/history/", "/api/v1/auth/me"];
+
+/** Sign out: the token, and the signed-in account's answers kept for offline use. */
+export async function forgetLogin() {
   localStorage.removeItem(TOKEN_KEY);
   localStorage.removeItem(USER_KEY);
+  if (typeof caches === "undefined") return;
+  try {
+    for (const name of await caches.keys()) {
+      const cache = await caches.open(name);
+      for (const req of await cache.keys()) {
+        if (PRIVATE_API.some((p) => new URL(req.url).pathname.startsWith(p))) await cache.delete(req);
+      }
+    }
+  } catch (_e) { /* no Cache Storage here: nothing kept */ }
 }
 
 /**

@@ -14,6 +14,38 @@ function layout(title, xTitle, yTitle, extra = {}) {
     yaxis: { title: { text: yTitle }, zeroline: true }, ...extra };
 }
 
+/** A sky plot on cartesian axes (plotly's basic bundle has no polar traces): zenith at the
+ *  centre, north up, east right (azimuth clockwise), the radius 90° − elevation; rings at
+ *  elevation 60°, 30°, 0° and the N/E/S/W spokes are layout shapes, so the traces are the data.
+ *  @param {number} azDeg @param {number} elDeg @returns {[number, number]} */
+export function skyXY(azDeg, elDeg) {
+  const r = 90 - elDeg;
+  const a = (azDeg * Math.PI) / 180;
+  return [r * Math.sin(a), r * Math.cos(a)];
+}
+
+/** Sky-plot fields of a scatter trace for rows with azimuth_deg / elevation_deg. */
+function skyPoints(rows) {
+  const xy = rows.map((r) => skyXY(r.azimuth_deg, r.elevation_deg));
+  return { x: xy.map((p) => p[0]), y: xy.map((p) => p[1]),
+    customdata: rows.map((r) => [r.azimuth_deg, r.elevation_deg]),
+    hovertemplate: "A %{customdata[0]:.2f}° E %{customdata[1]:.2f}°<br>%{text}<extra></extra>" };
+}
+
+function skyLayout(title) {
+  const ring = (r) => ({ type: "circle", xref: "x", yref: "y", x0: -r, y0: -r, x1: r, y1: r,
+    line: { color: "#bbb", width: 1 }, layer: "below" });
+  const spoke = (a) => ({ type: "line", xref: "x", yref: "y", x0: 0, y0: 0, x1: 90 * Math.sin(a), y1: 90 * Math.cos(a),
+    line: { color: "#ddd", width: 1 }, layer: "below" });
+  const label = (text, x, y) => ({ text, x, y, xref: "x", yref: "y", showarrow: false, font: { color: "#666" } });
+  const axis = { range: [-100, 100], visible: false, fixedrange: true };
+  return { ...BASE_LAYOUT, title: { text: title },
+    xaxis: { ...axis, scaleanchor: "y", scaleratio: 1 }, yaxis: axis,
+    shapes: [ring(30), ring(60), ring(90), ...[0, 90, 180, 270].map((d) => spoke((d * Math.PI) / 180))],
+    annotations: [label("N", 0, 96), label("E", 96, 0), label("S", 0, -96), label("W", -96, 0),
+      label("60°", 3, 33), label("30°", 3, 63), label("0°", 3, 93)] };
+}
+
 /** Group labels are names ("1", "A"), not numbers. */
 function categoryX(lay) {
   return { ...lay, xaxis: { ...lay.xaxis, type: "category" } };
@@ -102,18 +134,14 @@ export function timeAngleFigures(report) {
   const mag = (r) => Math.hypot(r.daz_cos_el_arcsec || 0, r.del_arcsec || 0);
   const compass = {
     data: [
-      { type: "scatterpolar", mode: "markers", name: t("review.used"),
-        theta: ok.map((r) => r.azimuth_deg), r: ok.map((r) => 90 - r.elevation_deg),
+      { type: "scatter", mode: "markers", name: t("review.used"), ...skyPoints(ok),
         text: ok.map((r) => `${r.target || ""} |Δ| = ${mag(r).toFixed(2)}″`),
         marker: { size: ok.map((r) => 6 + Math.min(20, 2 * mag(r))), color: ok.map(mag), colorscale: "Viridis",
           showscale: true, colorbar: { title: { text: "″" } } } },
-      { type: "scatterpolar", mode: "markers", name: t("review.flagged"), marker: FLAG,
-        theta: bad.map((r) => r.azimuth_deg), r: bad.map((r) => 90 - r.elevation_deg),
+      { type: "scatter", mode: "markers", name: t("review.flagged"), marker: FLAG, ...skyPoints(bad),
         text: bad.map((r) => r.reason || "") },
     ],
-    layout: { ...BASE_LAYOUT, title: { text: t("review.compass") },
-      polar: { angularaxis: { rotation: 90, direction: "clockwise" },
-        radialaxis: { range: [0, 90], tickvals: [0, 30, 60, 90], ticktext: ["90°", "60°", "30°", "0°"] } } },
+    layout: skyLayout(t("review.compass")),
   };
   return { az: pair("azimuth_deg", t("review.ta_vs_az"), t("review.azimuth")),
     el: pair("elevation_deg", t("review.ta_vs_el"), t("review.elevation")), compass };
@@ -252,7 +280,7 @@ export function changeChart(changes, title) {
   };
 }
 
-/** Draw a figure into a div (Plotly from /vendor/plotly.min.js). */
+/** Draw a figure into a div (Plotly from /vendor/plotly-basic.min.js). */
 export async function draw(div, fig, { staticPlot = false } = {}) {
   const Plotly = window.Plotly;
   await Plotly.newPlot(div, fig.data, fig.layout, { responsive: !staticPlot, staticPlot, displaylogo: false, ...plotlyLocale() });
@@ -263,8 +291,7 @@ export async function draw(div, fig, { staticPlot = false } = {}) {
  * size by |residual|, plus the formal-error bars of the terms (1 trace). */
 export function pointingModelFigures(fit) {
   const mag = (r) => Math.hypot(r.daz_cos_el_arcsec || 0, r.del_arcsec || 0);
-  const trace = (rows, name, color) => ({ type: "scatterpolar", mode: "markers", name,
-    theta: rows.map((r) => r.azimuth_deg), r: rows.map((r) => 90 - r.elevation_deg),
+  const trace = (rows, name, color) => ({ type: "scatter", mode: "markers", name, ...skyPoints(rows),
     text: rows.map((r) => `${r.label || ""} |Δ| = ${mag(r).toFixed(2)}″`),
     marker: { size: rows.map((r) => 5 + Math.min(22, 1.5 * mag(r))), color, opacity: 0.7 } });
   const before = fit.residuals_before || [];
@@ -272,9 +299,7 @@ export function pointingModelFigures(fit) {
   const sky = {
     data: [trace(before, `${t("review.pm_before")} (${(fit.sky_rms_before_arcsec ?? NaN).toFixed(2)}″ rms)`, "#c0392b"),
       trace(after, `${t("review.pm_after")} (${(fit.sky_rms_arcsec ?? NaN).toFixed(2)}″ rms)`, "#1f77b4")],
-    layout: { ...BASE_LAYOUT, title: { text: t("review.pm_sky") },
-      polar: { angularaxis: { rotation: 90, direction: "clockwise" },
-        radialaxis: { range: [0, 90], tickvals: [0, 30, 60, 90], ticktext: ["90°", "60°", "30°", "0°"] } } },
+    layout: skyLayout(t("review.pm_sky")),
   };
   const names = Object.keys(fit.terms || {});
   const terms = {

@@ -72,8 +72,8 @@ export function setToken(accessToken, username) {
   keepLogin(accessToken, username);
 }
 
-export function signOut() {
-  forgetLogin();
+export async function signOut() {
+  await forgetLogin();
   location.reload();
 }
 

@@ -112,17 +112,21 @@ function decisionForm(bundle, reload) {
 }
 
 async function render() {
+  // the verdicts are asked at once with the bundle (one round trip, not two, on a slow link)
+  const historyUrl = `/api/v1/history/sessions/${id}`;
+  /** @param {Promise<any>} p @returns {Promise<{v?: any, e?: any}>} */
+  const settle = (p) => p.then((v) => ({ v }), (e) => ({ e }));
+  const verdictsAnswer = settle(api(historyUrl));
   const bundle = await withLogin(main, () => api(`/api/v1/review/sessions/${id}`));
   const who = document.getElementById("who");
   who.replaceChildren(`${bundle.viewer.username} (${label("role", bundle.viewer.role)}) `,
     el("button", { type: "button", class: "secondary", id: "sign-out", onclick: signOut }, t("review.logout")));
   const results = el("section", { id: "results-section" });
-  let verdicts;
-  try {
-    verdicts = sessionVerdicts(await api(`/api/v1/history/sessions/${id}`));
-  } catch (e) {
-    verdicts = el("p", { class: "error", id: "session-verdicts" }, `${e.status || ""}: ${e.message}`);
-  }
+  let answer = await verdictsAnswer;
+  if (answer.e && answer.e.status === 401) answer = await settle(api(historyUrl)); // signed in since
+  const verdicts = answer.e
+    ? el("p", { class: "error", id: "session-verdicts" }, `${answer.e.status || ""}: ${answer.e.message}`)
+    : sessionVerdicts(answer.v);
   const sightings = sightingsTable(bundle.sightings);
   // supervisors exclude / restore while the session is a draft or returned: a submitted one is
   // frozen (return it first), an approved one immutable

@@ -32,7 +32,7 @@ def test_session_report_prints_with_the_numbers(new_context, seeded, api_client,
     text, n_pages = _pdf_text(page, test_output / "review-report-session.pdf")
     assert n_pages >= 2
     serial = api_client.get(f"/api/v1/instruments/{seeded.instrument_id}").json()["serial"]
-    for needle in (serial, seeded.observer[0], "Review site", "equal_altitude",
+    for needle in (serial, seeded.observer[0], "Review site", "equal altitude",
                    f"{report['personal_equation_s']:.3f} s", f"{report['sigma_personal_equation_s']:.3f} s",
                    f"{report['latitude_deg']:.7f}", f"{report['unit_weight_rms_arcsec']:.2f}",
                    "GB/T 17943-2000", "hipparcos2", "Reduction version", "v1", "0.1.0",
@@ -53,7 +53,7 @@ def test_arc_session_and_instrument_history_reports(new_context, seeded, test_ou
     sign_in(page, f"/review/report.html?session={sid}", seeded.supervisor)
     text, _ = _pdf_text(page, test_output / "review-report-arc.pdf")
     assert f"{report['pointing_error_arcsec']:.2f}″" in text and f"{report['sigma_arcsec']:.2f}″" in text
-    assert "arc_length" in text and report["mode"] in text
+    assert "arc length" in text and report["mode"] in text  # the words of frontend/enums.js
 
     page.goto(f"/review/report.html?instrument_id={seeded.instrument_id}")
     page.wait_for_selector("body[data-ready='1']")

@@ -216,5 +216,6 @@ def create_app(settings: Settings | None = None, database: Database | None = Non
     _document_schemas(app)
     front = frontend_dir(settings)
     if front.is_dir():
+        vendor_js.add_routes(app, front)  # frontend/vendor/*.js gzip-compressed (plotly-basic.min.js)
         app.mount("/", StaticFiles(directory=front, html=True), name="frontend")
     return app

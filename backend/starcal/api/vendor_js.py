@@ -1,4 +1,6 @@
-"""A vendored JavaScript file (plotly.min.js, 4.8 MB) served gzip-compressed.
+"""Vendored JavaScript files served gzip-compressed: plotly.min.js (4.8 MB, the plotly
+package's full bundle) and the files of ``frontend/vendor/`` (plotly-basic.min.js, the official
+partial bundle the review pages load: 1.19 MB, 0.39 MB gzip).
 
 The file is compressed once per process, in a background thread started with the app (so
 start-up does not wait), and kept in memory with its ETag. Clients that accept gzip get the
@@ -14,7 +16,7 @@ import threading
 from dataclasses import dataclass
 from pathlib import Path
 
-from fastapi import Request, Response
+from fastapi import FastAPI, Request, Response
 
 CACHE_CONTROL = "public, max-age=86400"  # a day, then revalidated by ETag (the URL has no version)
 
@@ -77,3 +79,22 @@ def js_response(path: Path, request: Request) -> Response:
         return Response(c.gz, media_type="application/javascript",
                         headers={**headers, "Content-Encoding": "gzip"})
     return Response(c.raw, media_type="application/javascript", headers=headers)
+
+
+def add_routes(app: FastAPI, frontend: Path) -> list[str]:
+    """``GET /vendor/<name>`` for every ``frontend/vendor/*.js`` (compressed in the background
+    now); call before the frontend's static mount, which would serve them uncompressed."""
+    paths = []
+    for js in sorted((frontend / "vendor").glob("*.js")):
+        precompress(js)
+        app.add_api_route(f"/vendor/{js.name}", _endpoint(js), methods=["GET"], include_in_schema=False)
+        paths.append(f"/vendor/{js.name}")
+    return paths
+
+
+def _endpoint(js: Path):
+    def vendored(request: Request) -> Response:
+        return js_response(js, request)
+
+    vendored.__name__ = f"vendor_{js.stem.replace('.', '_').replace('-', '_')}"
+    return vendored

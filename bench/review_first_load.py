@@ -1,0 +1,198 @@
+"""Review page load at 2 Mbit/s and 150 ms round trip (Chromium's CDP Network.emulateNetworkConditions).
+
+Starts ``starcal serve`` on a temporary SQLite directory, stores one reduced arc-length night,
+and opens its session review page (``/review/session.html?id=...``: plotly charts, the audit
+table) in headless Chromium three times in one browser profile:
+
+- first load: nothing cached (no HTTP cache, no service worker);
+- repeat visit: the same page again, the service worker installed by the first visit;
+- offline: the same page with the network off (served by the service worker alone).
+
+Each time from navigation start to the page's ``body[data-ready='1']`` and its charts drawn,
+with the bytes the page received over the network (CDP encodedDataLength; answers the service
+worker gives from its cache are counted as 0). The emulated link is applied to the page and to
+the service worker's own fetches (both CDP targets), so a network-first answer of the worker
+pays the link too. Goal (issue 13): first load <= 6 s, repeat <= 1 s, offline after one visit.
+
+    python bench/review_first_load.py [--runs 3]
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import socket
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import httpx
+
+REPO = Path(__file__).resolve().parents[1]
+sys.path.insert(0, str(REPO / "tests"))
+
+from generators.arc_truth import make_night  # noqa: E402
+from playwright.sync_api import sync_playwright  # noqa: E402
+
+CHROMIUM = "/usr/bin/chromium"
+ARGS = ["--headless", "--no-sandbox", "--disable-gpu", "--disable-background-networking",
+        "--disable-component-update", "--no-first-run", "--disable-sync"]
+PASSWORD = "bench-admin-password-1"
+BYTES_PER_S = 2_000_000 / 8  # 2 Mbit/s
+LINK = {"offline": False, "latency": 150, "downloadThroughput": BYTES_PER_S, "uploadThroughput": BYTES_PER_S}
+NO_LINK = {"offline": True, "latency": 0, "downloadThroughput": -1, "uploadThroughput": -1}
+
+
+def free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def start_server(data_dir: Path) -> tuple[subprocess.Popen, str]:
+    port = free_port()
+    env = {**os.environ, "STARCAL_DATA_DIR": str(data_dir), "STARCAL_ADMIN_PASSWORD": PASSWORD,
+           "STARCAL_SECRET_KEY": "bench-secret-key-0123456789abcdef0123", "STARCAL_HOST": "127.0.0.1",
+           "STARCAL_PORT": str(port), "STARCAL_CATALOG_MAX_MAG": "5.5"}
+    env.pop("STARCAL_DATABASE_URL", None)
+    log = open(data_dir / "server.log", "ab")  # noqa: SIM115 (closed with the process)
+    proc = subprocess.Popen([sys.executable, "-m", "starcal.cli", "serve", "--port", str(port)],
+                            env=env, stdout=log, stderr=subprocess.STDOUT)
+    url = f"http://127.0.0.1:{port}"
+    deadline = time.monotonic() + 120
+    while time.monotonic() < deadline:
+        if proc.poll() is not None:
+            raise SystemExit(f"starcal serve exited: {(data_dir / 'server.log').read_text()[-3000:]}")
+        try:
+            if httpx.get(f"{url}/api/v1/health", timeout=2).status_code == 200:
+                return proc, url
+        except httpx.HTTPError:
+            pass
+        time.sleep(0.25)
+    proc.kill()
+    raise SystemExit("starcal serve did not start within 120 s")
+
+
+def seed(url: str) -> tuple[str, int]:
+    form = {"username": "admin", "password": PASSWORD}
+    tok = httpx.post(f"{url}/api/v1/auth/token", data=form).json()["access_token"]
+    h = {"Authorization": f"Bearer {tok}"}
+    night = make_night(11, n_pairs=8)
+    sightings = [{**s, "client_id": f"bench-{i}"} for i, s in enumerate(night.doc["sightings"])]
+    body = {"method": "arc_length", "title": "bench night", "site": night.doc["site"]}
+    sid = httpx.post(f"{url}/api/v1/sessions", headers=h, json=body).json()["id"]
+    httpx.post(f"{url}/api/v1/sessions/{sid}/sightings", headers=h, json=sightings).raise_for_status()
+    reduced = httpx.post(f"{url}/api/v1/sessions/{sid}/reduce", headers=h, json={"options": {}}, timeout=60)
+    reduced.raise_for_status()
+    return tok, sid
+
+
+class Link:
+    """The emulated link on the page's CDP target and on every service worker target."""
+
+    def __init__(self, browser, page):
+        self.page = page.context.new_cdp_session(page)
+        self.browser = browser.new_browser_cdp_session()
+        self.bytes = 0
+        self.page.send("Network.enable")
+        self.page.on("Network.loadingFinished", self._finished)
+        self.conditions = LINK
+        self.attached: dict[str, str] = {}  # worker target id → session id
+
+    def _finished(self, ev: dict) -> None:
+        self.bytes += int(ev.get("encodedDataLength") or 0)
+
+    def _to_worker(self, session_id: str, method: str, params: dict) -> None:
+        msg = json.dumps({"id": int(time.monotonic() * 1e6) % 2**31, "method": method, "params": params})
+        self.browser.send("Target.sendMessageToTarget", {"sessionId": session_id, "message": msg})
+
+    def apply(self, conditions: dict) -> None:
+        self.conditions = conditions
+        self.page.send("Network.emulateNetworkConditions", conditions)
+        for info in self.browser.send("Target.getTargets")["targetInfos"]:
+            if info["type"] != "service_worker":
+                continue
+            sid = self.attached.get(info["targetId"])
+            if sid is None:
+                attach = {"targetId": info["targetId"], "flatten": False}
+                sid = self.browser.send("Target.attachToTarget", attach)["sessionId"]
+                self.attached[info["targetId"]] = sid
+                self._to_worker(sid, "Network.enable", {})
+            self._to_worker(sid, "Network.emulateNetworkConditions", conditions)
+
+
+def load(page, link: Link, url: str) -> tuple[float, int]:
+    link.bytes = 0
+    t0 = time.perf_counter()
+    page.goto(url, wait_until="commit", timeout=120_000)
+    try:
+        page.wait_for_selector("body[data-ready='1']", timeout=120_000)
+    except Exception:
+        print(page.inner_text("body")[:2000], file=sys.stderr)
+        raise
+    page.wait_for_selector("#results-section .js-plotly-plot .main-svg", timeout=120_000)
+    return time.perf_counter() - t0, link.bytes
+
+
+def run_once(url: str, token: str, sid: int) -> dict:
+    page_url = f"{url}/review/session.html?id={sid}"
+    with sync_playwright() as p:
+        browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS, headless=True)
+        # signed in already (the token where both apps keep it), so the page goes straight to its data
+        kept = {"cookies": [], "origins": [{"origin": url, "localStorage": [{"name": "starcal.token", "value": token}]}]}
+        ctx = browser.new_context(viewport={"width": 1280, "height": 900}, service_workers="allow", storage_state=kept)
+        page = ctx.new_page()
+        link = Link(browser, page)
+        link.apply(LINK)
+        first = load(page, link, page_url)
+        # the service worker installs after the first load (shell, review pages, plotly.js)
+        deadline = time.monotonic() + 120
+        while not ctx.service_workers and time.monotonic() < deadline:
+            time.sleep(0.2)
+        link.apply(LINK)  # the worker's own fetches over the same link
+        time.sleep(12)  # its install downloads finish (over the emulated link)
+        repeat = load(page, link, page_url)
+        ctx.set_offline(True)
+        link.apply(NO_LINK)
+        offline = load(page, link, page_url)
+        workers = len(link.attached)
+        browser.close()
+    return {"first": first, "repeat": repeat, "offline": offline, "workers": workers}
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--runs", type=int, default=3)
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory() as data:
+        proc, url = start_server(Path(data))
+        try:
+            token, sid = seed(url)
+            plotly = httpx.get(f"{url}/vendor/plotly-basic.min.js", headers={"Accept-Encoding": "gzip"})
+            raw = httpx.get(f"{url}/vendor/plotly-basic.min.js", headers={"Accept-Encoding": "identity"})
+            full = httpx.get(f"{url}/vendor/plotly.min.js", headers={"Accept-Encoding": "gzip"})
+            print(f"plotly-basic.min.js (the review pages'): {len(raw.content) / 1e6:.2f} MB raw, "
+                  f"{int(plotly.headers.get('content-length', 0)) / 1e6:.2f} MB gzip; the full plotly.min.js "
+                  f"{int(full.headers.get('content-length', 0)) / 1e6:.2f} MB gzip")
+            runs = [run_once(url, token, sid) for _ in range(args.runs)]
+        finally:
+            proc.terminate()
+            proc.wait(timeout=30)
+    print(f"session review page at 2 Mbit/s, 150 ms RTT ({args.runs} runs, median; goal first <= 6 s, "
+          "repeat <= 1 s, offline after one visit)")
+    print(f"  service worker targets on the emulated link too: {min(r['workers'] for r in runs)}")
+    for kind in ("first", "repeat", "offline"):
+        secs = statistics.median(r[kind][0] for r in runs)
+        kb = statistics.median(r[kind][1] for r in runs) / 1e3
+        print(f"  {kind:8s} {secs:6.2f} s   {kb:9.1f} kB over the network")
+    naive = 4_815_814 * 8 / 2_000_000  # the full plotly.min.js sent uncompressed, as before issue 13
+    print(f"  (the naive way, the full plotly.min.js uncompressed: {naive:.1f} s for it alone; "
+          f"first load / that = {statistics.median(r['first'][0] for r in runs) / naive:.2f})")
+
+
+if __name__ == "__main__":
+    main()

@@ -143,8 +143,10 @@ def run_once(url: str, token: str, sid: int) -> dict:
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS, headless=True)
         # signed in already (the token where both apps keep it), so the page goes straight to its data
-        kept = {"cookies": [], "origins": [{"origin": url, "localStorage": [{"name": "starcal.token", "value": token}]}]}
-        ctx = browser.new_context(viewport={"width": 1280, "height": 900}, service_workers="allow", storage_state=kept)
+        stored = [{"name": "starcal.token", "value": token}]
+        kept = {"cookies": [], "origins": [{"origin": url, "localStorage": stored}]}
+        ctx = browser.new_context(viewport={"width": 1280, "height": 900}, service_workers="allow",
+                                  storage_state=kept)
         page = ctx.new_page()
         link = Link(browser, page)
         link.apply(LINK)

@@ -52,6 +52,13 @@ def test_arc_length_session_charts(new_context, seeded, test_output):
     page.screenshot(path=str(test_output / "review-session-arc.png"), full_page=True)
 
 
+def sky_xy(az_deg: list[float], el_deg: list[float]) -> tuple[np.ndarray, np.ndarray]:
+    """Where a sky plot puts (azimuth, elevation): radius 90° − E, azimuth clockwise from north (up)."""
+    r = 90.0 - np.asarray(el_deg)
+    a = np.radians(az_deg)
+    return r * np.sin(a), r * np.cos(a)
+
+
 def test_time_angle_and_equal_altitude_charts(new_context, seeded, api_client, test_output):
     page = new_context(viewport=DESK).new_page()
     sid = seeded.ta_session
@@ -63,15 +70,21 @@ def test_time_angle_and_equal_altitude_charts(new_context, seeded, api_client, t
         np.testing.assert_allclose(traces[0]["y"], [r["daz_cos_el_arcsec"] for r in rows])
         np.testing.assert_allclose(traces[1]["y"], [r["del_arcsec"] for r in rows])
     compass = plot_data(page, "chart-ta-compass")
-    assert len(compass) == 2 and compass[0]["type"] == "scatterpolar"
-    np.testing.assert_allclose(compass[0]["y"], [90 - r["elevation_deg"] for r in rows])
-    np.testing.assert_allclose(compass[0]["x"], [r["azimuth_deg"] for r in rows])
+    # a sky plot on cartesian axes (plotly's basic bundle): zenith at 0, north up, east right
+    assert len(compass) == 2 and compass[0]["type"] == "scatter"
+    x, y = sky_xy([r["azimuth_deg"] for r in rows], [r["elevation_deg"] for r in rows])
+    np.testing.assert_allclose(compass[0]["x"], x, atol=1e-9)
+    np.testing.assert_allclose(compass[0]["y"], y, atol=1e-9)
     # the pointing-model section: the server's fit of this session, before and after on the sky
     fit = api_client.post("/api/v1/pointing/fit", json={"session_id": sid}).json()
     sky = plot_data(page, "chart-pm-sky")
     assert len(sky) == 2
-    np.testing.assert_allclose(sky[0]["x"], [r["azimuth_deg"] for r in fit["residuals_before"]])
-    np.testing.assert_allclose(sky[1]["y"], [90 - r["elevation_deg"] for r in fit["residuals"]])
+    before = fit["residuals_before"]
+    after = fit["residuals"]
+    x, _ = sky_xy([r["azimuth_deg"] for r in before], [r["elevation_deg"] for r in before])
+    np.testing.assert_allclose(sky[0]["x"], x, atol=1e-9)
+    _, y = sky_xy([r["azimuth_deg"] for r in after], [r["elevation_deg"] for r in after])
+    np.testing.assert_allclose(sky[1]["y"], y, atol=1e-9)
     assert len(sky[1]["y"]) == fit["n"]
     terms = plot_data(page, "chart-pm-terms")
     assert terms[0]["x"] == list(fit["terms"]) and len(terms[0]["x"]) == 6

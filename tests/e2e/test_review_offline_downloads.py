@@ -29,8 +29,10 @@ def seeded(server_url, api_client, make_user, api_token):
     return seeded_once(server_url, api_client, make_user, api_token)
 
 
-def test_plotly_is_served_gzip_with_cache_headers(server_url):
-    url = f"{server_url}/vendor/plotly.min.js"
+@pytest.mark.parametrize("name", ["plotly-basic.min.js", "plotly.min.js"])
+def test_plotly_is_served_gzip_with_cache_headers(server_url, name):
+    """The review pages' partial bundle (frontend/vendor) and the full one of the plotly package."""
+    url = f"{server_url}/vendor/{name}"
     with httpx.stream("GET", url, headers={"Accept-Encoding": "identity"}) as plain:
         plain.read()
         raw_bytes = plain.num_bytes_downloaded
@@ -39,12 +41,17 @@ def test_plotly_is_served_gzip_with_cache_headers(server_url):
         body = gz.read()
         gz_bytes = gz.num_bytes_downloaded
         headers = gz.headers
-    print(f"plotly.min.js on the wire: {raw_bytes} bytes plain, {gz_bytes} bytes gzip")
+    print(f"{name} on the wire: {raw_bytes} bytes plain, {gz_bytes} bytes gzip")
     assert headers["content-encoding"] == "gzip" and "accept-encoding" in headers["vary"].lower()
     assert "max-age" in headers["cache-control"] and headers["etag"]
     assert len(body) == raw_bytes and gz_bytes < raw_bytes / 2.5
     again = httpx.get(url, headers={"If-None-Match": headers["etag"], "Accept-Encoding": "gzip"})
     assert again.status_code == 304 and again.content == b""
+    if name == "plotly-basic.min.js":  # the review pages load the official basic bundle, licence beside it
+        assert b"plotly.js (basic - minified)" in body[:200] and gz_bytes < 450_000
+        assert all(f'src="/vendor/{name}"' in httpx.get(f"{server_url}/review/{page}").text
+                   for page in ("index.html", "session.html", "report.html"))
+        assert "MIT License" in httpx.get(f"{server_url}/vendor/LICENSE-plotly.js.txt").text
 
 
 def test_exports_download_with_the_token_and_pages_open_offline(new_context, seeded, test_output):

@@ -37,10 +37,16 @@ def _raw_tokens(page, names: list[str]) -> list[str]:
     return sorted({m.group(0) for m in RAW.finditer(text)})
 
 
-def _walk(page, seeded, lang: str, test_output) -> dict[str, list[str]]:
+def _free_text(api_client, seeded) -> list[str]:
+    """What people wrote (account names, review comments of any test), left out of the check."""
+    comments = [s["review_comment"] for s in api_client.get("/api/v1/sessions?limit=500").json()
+                if s.get("review_comment")]
+    return [seeded.observer[0], seeded.supervisor[0], *comments]
+
+
+def _walk(page, seeded, names: list[str], lang: str, test_output) -> dict[str, list[str]]:
     q = f"lang={lang}"
     found = {}
-    names = [seeded.observer[0], seeded.supervisor[0]]
     sign_in(page, f"/review/index.html?{q}", seeded.supervisor)
     page.click(f"#pick-instrument button[data-id='{seeded.instrument_id}']")
     page.wait_for_selector("body[data-ready='1'] #verdict")
@@ -48,7 +54,7 @@ def _walk(page, seeded, lang: str, test_output) -> dict[str, list[str]]:
     page.wait_for_selector("#sessions-table")
     found["dashboard"] = _raw_tokens(page, names)
     page.screenshot(path=str(test_output / f"enums-{lang}-dashboard.png"), full_page=True)
-    for sid in (seeded.arc_sessions[0], seeded.arc_sessions[-1], seeded.ea_sessions[-1]):
+    for sid in (seeded.arc_sessions[0], seeded.ta_session, seeded.ea_sessions[-1]):
         sign_in(page, f"/review/session.html?id={sid}&{q}", seeded.supervisor)
         page.wait_for_selector("#audit-table")
         page.wait_for_selector(".js-plotly-plot")
@@ -68,18 +74,18 @@ def test_zh_cn_pages_show_no_raw_enum_values(new_context, server_url, api_client
     login(tablet, *seeded.observer)  # the observer's sessions: submitted, approved
     tablet.click("#tabs button[data-view=setup]")
     tablet.select_option("#setup-method", "arc_length")
-    assert _raw_tokens(tablet, [seeded.observer[0]]) == [], "field set-up"
+    assert _raw_tokens(tablet, _free_text(api_client, seeded)) == [], "field set-up"
     tablet.click("#tabs button[data-view=sessions]")
     tablet.wait_for_selector("#sessions-table tbody tr")
-    assert _raw_tokens(tablet, [seeded.observer[0]]) == [], "field sessions"
+    assert _raw_tokens(tablet, _free_text(api_client, seeded)) == [], "field sessions"
     tablet.screenshot(path=str(test_output / "enums-zh-CN-field-sessions.png"), full_page=True)
 
     page = new_context(viewport=LANDSCAPE).new_page()
-    english = _walk(page, seeded, "en", test_output)
+    english = _walk(page, seeded, _free_text(api_client, seeded), "en", test_output)
     # the English walk sees the words the check looks for (the check can fail)
     seen = {tok for toks in english.values() for tok in toks}
     assert {"approved", "submitted"} <= seen, english
     assert any(RAW.fullmatch(tok) and tok[0].isupper() for tok in seen), english  # a month name
-    chinese = _walk(page, seeded, "zh-CN", test_output)
+    chinese = _walk(page, seeded, _free_text(api_client, seeded), "zh-CN", test_output)
     assert chinese == {k: [] for k in chinese}, chinese
     assert ADMIN_PASSWORD not in page.inner_text("body")

@@ -9,7 +9,11 @@ import { exclusionControls, sessionVerdicts } from "./sessionchecks.js";
 const main = document.getElementById("main");
 const id = Number(new URLSearchParams(location.search).get("id"));
 
-/** A batch of sightings stored by one request has one audit entry: after {session_id, count, ids}. */
+/** @typedef {import("../types/api").AuditEntry} AuditEntry
+ *  @typedef {import("../types/api").ReviewBundle} ReviewBundle */
+
+/** A batch of sightings stored by one request has one audit entry: after {session_id, count, ids}.
+ *  @param {AuditEntry} e @returns {{count: number, first: number, last: number}|null} */
 function batchOf(e) {
   const after = e.after || {};
   if (e.entity !== "sightings" || e.action !== "create" || !Number.isInteger(after.count)) return null;
@@ -17,8 +21,10 @@ function batchOf(e) {
   return { count: after.count, first: ids[0], last: ids[ids.length - 1] };
 }
 
+/** @param {AuditEntry[]} entries */
 export function auditTable(entries) {
   const count = (n) => Number(n).toLocaleString("en-US");
+  /** @param {AuditEntry} e */
   const summary = (e) => {
     const after = e.after || {};
     const batch = batchOf(e);
@@ -34,6 +40,7 @@ export function auditTable(entries) {
     if (e.entity === "reductions") return `v${after.version ?? ""}`;
     return "";
   };
+  /** @param {AuditEntry} e */
   const what = (e) => {
     const batch = batchOf(e);
     const ids = batch && batch.count > 1 ? `#${batch.first}–#${batch.last}` : `#${e.entity_id}`;
@@ -45,6 +52,7 @@ export function auditTable(entries) {
     { id: "audit-table" });
 }
 
+/** @param {ReviewBundle} bundle @param {() => Promise<void>} reload */
 function decisionForm(bundle, reload) {
   const box = el("section", { id: "decision", class: "card no-print" }, el("h2", {}, `${t("review.approve")} / ${t("review.return")}`));
   if (bundle.immutable) {
@@ -74,9 +82,10 @@ function decisionForm(bundle, reload) {
     el("label", { class: "check" }, override, t("review.override_check")),
     el("label", { style: "display:flex" }, t("review.override_reason"), reason),
     el("p", { class: "muted" }, t("review.override_note"))) : null;
+  /** @param {"approve"|"return"} decision */
   const send = async (decision) => {
     if (!comment.value.trim()) { msg.textContent = t("review.comment_required"); msg.className = "error"; return; }
-    /** @type {{decision: string, comment: string, override_reason?: string}} */
+    /** @type {import("../types/api").DecisionIn} */
     const body = { decision, comment: comment.value };
     if (decision === "approve" && isAdmin && override.checked) {
       if (reason.value.trim().length < 3) {

@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import argparse
 from pathlib import Path
+from typing import Any
 
 
 def register(sub) -> None:
@@ -33,7 +34,7 @@ def run_find(args: argparse.Namespace) -> int:
     hip = resolve_hip(args.name, "name")
     star = star_by_hip(hip)
     entry = names_table().get(hip)
-    out = {
+    out: dict[str, Any] = {
         "hip": hip,
         "names": entry.aliases() if entry else [],
         "in_catalog": star is not None,

@@ -84,7 +84,7 @@ def test_the_review_header_links_here_and_the_page_opens_offline(new_context, te
     page.wait_for_selector("body.admin[data-ready='1']")
     assert page.inner_text("header.bar h1") == "系统管理"
     wait_js(page, "navigator.serviceWorker.controller !== null")
-    wait_js(page, "caches.open('starcal-field-v4').then((c) => c.match('/admin/forms.js')).then(Boolean)")
+    wait_js(page, "caches.match('/admin/forms.js').then(Boolean)")
     ctx.set_offline(True)
     page.reload()
     page.wait_for_selector("body.admin[data-ready='1']")

@@ -180,6 +180,10 @@ def main() -> None:
             print(f"plotly-basic.min.js (the review pages'): {len(raw.content) / 1e6:.2f} MB raw, "
                   f"{int(plotly.headers.get('content-length', 0)) / 1e6:.2f} MB gzip; the full plotly.min.js "
                   f"{int(full.headers.get('content-length', 0)) / 1e6:.2f} MB gzip")
+            h = {"Authorization": f"Bearer {token}"}
+            api_kb = [len(httpx.get(f"{url}{path}", headers=h, timeout=60).content) / 1e3
+                      for path in (f"/api/v1/review/sessions/{sid}", f"/api/v1/history/sessions/{sid}")]
+            print(f"the page's two API answers (uncompressed): {api_kb[0]:.1f} kB and {api_kb[1]:.1f} kB")
             runs = [run_once(url, token, sid) for _ in range(args.runs)]
         finally:
             proc.terminate()

@@ -29,6 +29,34 @@ def _cheap_argon2() -> None:
 
 _cheap_argon2()
 
+
+def _check_every_report_against_the_published_schema() -> None:
+    """Every report a reduction of this suite produces through the API is also checked against
+    docs/schemas/starcal-report-1.json by an independent validator (jsonschema-rs), besides
+    the server's own pydantic check: a report the schema would refuse fails its test."""
+    import json
+    from pathlib import Path
+
+    import jsonschema_rs
+    from starcal.services import reports
+
+    path = Path(__file__).parents[2] / "docs" / "schemas" / "starcal-report-1.json"
+    schema = json.loads(path.read_text())
+    validator = jsonschema_rs.validator_for(schema)
+    server_check = reports.validated
+
+    def validated(report: dict) -> dict:
+        report = server_check(report)
+        errors = [f"{'/'.join(map(str, e.instance_path))}: {e.message}"
+                  for e in validator.iter_errors(report)]
+        assert not errors, f"report outside starcal-report/1: {errors[:5]}"
+        return report
+
+    reports.validated = validated
+
+
+_check_every_report_against_the_published_schema()
+
 PASSWORDS = {
     "admin": "admin-secret-1",
     "supervisor": "super-secret-1",
@@ -66,8 +94,9 @@ def make_api(url: str, data_dir, engine: str, **settings) -> Api:
     from fastapi.testclient import TestClient
     from starcal.api.app import create_app
     from starcal.api.security import make_token
+    from starcal.db import audit as audit_db
     from starcal.db import models as m
-    from starcal.db import repo
+    from starcal.db import users
     from starcal.db.bootstrap import bootstrap
     from starcal.db.migrate import upgrade
 
@@ -76,15 +105,15 @@ def make_api(url: str, data_dir, engine: str, **settings) -> Api:
     db = Database(url)
     upgrade(url)
     with db.session() as s:  # admin first, with the cached hash (bootstrap then leaves it)
-        repo.create(s, None, m.User(username="admin", role="admin", full_name="Administrator",
+        audit_db.create(s, None, m.User(username="admin", role="admin", full_name="Administrator",
                                     password_hash=password_hash(PASSWORDS["admin"])))
     bootstrap(db, admin_password=PASSWORDS["admin"], catalog_max_mag=TEST_CATALOG_MAX_MAG,
               migrate=False)
     with db.session() as s:
-        ids = {"admin": repo.get_user_by_name(s, "admin").id}
+        ids = {"admin": users.get_user_by_name(s, "admin").id}
         for name, role in (("supervisor", "supervisor"), ("observer", "observer"),
                            ("observer2", "observer")):
-            user = repo.create(s, None, m.User(username=name, role=role,
+            user = audit_db.create(s, None, m.User(username=name, role=role,
                                                password_hash=password_hash(PASSWORDS[name])))
             ids[name] = user.id
     app = create_app(st, db)

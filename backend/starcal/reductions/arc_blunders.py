@@ -89,8 +89,8 @@ def screen(night, units: Units, pairs: Pairs, ev: dict, mode: str, k: float, fac
     meas = units.combine(night.az, night.el)
     ori = None
     if mode == "compensated":
-        theo = units.combine(night.theory_az, night.theory_el)
-        ori = orient(*meas, *theo, units.key, np.radians(ORIENT_LIMIT_DEG))
+        theo_az, theo_el = units.combine(night.theory_az, night.theory_el)
+        ori = orient(meas[0], meas[1], theo_az, theo_el, units.key, np.radians(ORIENT_LIMIT_DEG))
     bad_dir = list(ori.flagged) if ori is not None else []
     spoiled = np.zeros(n, dtype=bool)
     for u in bad_dir:
@@ -132,12 +132,15 @@ def _entries(night, units, pairs, ev, bad_units, ori: Orientation | None, fit: R
         mine = np.flatnonzero(_uses(pairs, u))
         res = ev["diff"][mine] - delta
         worst = float(res[int(np.argmax(np.abs(res)))]) if mine.size else float("nan")
-        members = sorted({int(night.doc_index[units.first[u]]), int(night.doc_index[units.second[u]])})
+        members = night.frames([units.first[u], units.second[u]])  # a burst: all its frames
         target = str(night.r.targets[units.first[u]])
         is_ref = bool(units.is_ref[u])
         ident = ids.get(u)
         reason = _reason(target, is_ref, why, u, ori, set(mine.tolist()), fit, k, ident, mode,
                          [int(night.doc_index[units.first[pairs.star[j]]]) for j in mine])
+        burst = night.doc.sightings[int(night.r.index[units.first[u]])].burst
+        if burst is not None and len(members) > 1:
+            reason = f"burst {burst!r} ({len(members)} frames, rejected as one): {reason}"
         for m in members:
             out.append({"index": m, "target": target, "residual_arcsec": worst, "reason": reason,
                         "identified_as": ident})
@@ -181,7 +184,7 @@ def _identify(night, units: Units, pairs: Pairs, ev, bad_units: list[int], ori: 
     offset = ori.residual_rad[bad]
     reading, star = near(catalog, r.stars.ra_rad[first], r.stars.dec_rad[first],
                          offset + np.radians(SEARCH_MARGIN_DEG), r.stars.hip[first])
-    utc = r.utc[np.stack([first, second], axis=1)]
+    utc = night.utc[np.stack([first, second], axis=1)]  # a burst at its mean instant
     cand = candidate_places(catalog, reading, star, utc, site, eop_override, eop_dir)
     if not len(cand):
         return {}
@@ -201,8 +204,9 @@ def _identify(night, units: Units, pairs: Pairs, ev, bad_units: list[int], ori: 
         mine = x == u
         return np.where(mine, c_az[row], th_az[x]), np.where(mine, c_el[row], th_el[x])
 
-    pa, pe = mean_direction(*end(b), *end(a), w)
-    res = (arc_rad(pa, pe, *end(s)) - ev["k_rad"][j]) * ARCSEC_PER_RAD - fit.model[j]
+    (b_az, b_el), (a_az, a_el), (s_az, s_el) = end(b), end(a), end(s)
+    pa, pe = mean_direction(b_az, b_el, a_az, a_el, w)
+    res = (arc_rad(pa, pe, s_az, s_el) - ev["k_rad"][j]) * ARCSEC_PER_RAD - fit.model[j]
     worst_abs = np.zeros(len(cand))
     np.maximum.at(worst_abs, row, np.abs(res))
     worst = np.zeros(len(cand))

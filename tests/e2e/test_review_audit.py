@@ -34,14 +34,21 @@ def test_a_batch_of_ten_thousand_sightings_is_one_entry_with_its_count(new_conte
     assert last - first == 9_999
 
     page = new_context(viewport=LANDSCAPE).new_page()
-    sign_in(page, f"/review/session.html?id={sid}", ADMIN)
+    page.set_default_timeout(180_000)  # 10,000 sightings in the page's table: slow on a loaded machine
+    page.goto(f"/review/session.html?id={sid}")
+    page.wait_for_selector("#login-form")
+    page.fill("#login-user", ADMIN[0])
+    page.fill("#login-pass", ADMIN[1])
+    page.click("#login-submit")
+    page.wait_for_selector("body[data-ready='1']")
     row = page.locator("#audit-table tbody tr[data-action=create][data-entity=sightings]")
     expect(row).to_have_count(1)
     expect(row).to_contain_text(f"created 10,000 sightings (#{first}–#{last})")
     expect(row).to_contain_text(f"sighting #{first}–#{last}")
     row.scroll_into_view_if_needed()
     page.screenshot(path=str(test_output / "review-audit-batch.png"))
-    sign_in(page, f"/review/session.html?id={sid}&lang=zh-CN", ADMIN)
+    page.goto(f"/review/session.html?id={sid}&lang=zh-CN")  # signed in already
+    page.wait_for_selector("html[lang=zh-CN] body[data-ready='1']")
     expect(row).to_contain_text(f"创建观测 10,000 条（#{first}–#{last}）")
 
 

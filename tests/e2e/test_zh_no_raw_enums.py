@@ -41,7 +41,8 @@ def _free_text(api_client, seeded) -> list[str]:
     """What people wrote (account names, review comments of any test), left out of the check."""
     comments = [s["review_comment"] for s in api_client.get("/api/v1/sessions?limit=500").json()
                 if s.get("review_comment")]
-    return [seeded.observer[0], seeded.supervisor[0], *comments]
+    users = [u["username"] for u in api_client.get("/api/v1/users").json()]  # other tests' accounts too
+    return [seeded.observer[0], seeded.supervisor[0], *users, *comments]
 
 
 def _walk(page, seeded, names: list[str], lang: str, test_output) -> dict[str, list[str]]:

@@ -1,6 +1,7 @@
 // StarCal field app: start-up, header (network, unsynced count, clock, language, night mode),
 // sign-in, session setup and the stored result. Planning is in plan.js, observing in observe.js.
 
+import { label } from "../enums.js";
 import { LANGUAGES, applyI18n, getLanguage, setLanguage, t } from "../i18n.js";
 import * as api from "./api.js";
 import { formatDms, parseAngle } from "./angles.js";
@@ -11,6 +12,7 @@ import { initPlan, refreshPlan } from "./plan.js";
 import { initNetStatus, probe, render as renderNet } from "./netstatus.js";
 import { initRegistry, loadRegistry, pickedIds, pickedSite, renderRegistry } from "./registry.js";
 import { refreshSessionList } from "./sessionlist.js";
+import { arcMode } from "./pairguard.js";
 import { addPending, noteFor } from "./sessions.js";
 import { resetSession, save, state } from "./state.js";
 import { initSubmit, refreshSubmit } from "./submit.js";
@@ -154,8 +156,9 @@ function refreshSetup() {
   const user = api.user();
   $("#setup-observer").value = user?.username || "";
   const s = state.session;
-  $("#current-session").textContent = s
-    ? t("setup.current", { id: s.id ?? t("setup.pending_id"), method: t(`setup.method.${s.method}`) }) : "";
+  const method = s && (s.method === "arc_length"
+    ? `${t("setup.method.arc_length")} · ${label("mode", arcMode(s))}` : t(`setup.method.${s.method}`));
+  $("#current-session").textContent = s ? t("setup.current", { id: s.id ?? t("setup.pending_id"), method }) : "";
   $("#setup-start").textContent = s ? t("setup.new") : t("setup.start");
   if (s) {
     document.body.dataset.method = s.method;
@@ -228,12 +231,16 @@ function initSetup() {
       ? { latitude_deg: registered.latitude_deg, longitude_deg: registered.longitude_deg,
         height_m: registered.height_m, approximate: registered.approximate }
       : { latitude_deg: lat, longitude_deg: lon, height_m: height, approximate: $("#setup-approx").checked };
+    /** @type {Record<string, any>} */
     const body = {
       method,
       title: [instrumentText, api.user()?.username].filter(Boolean).join(" · ") || null,
       ...(registered ? {} : { site }), // a registered site goes by its id (pickedIds)
       ...pickedIds(),
       ...meteo,
+      // arc length: the reduction mode the crew chose, kept in the session's options (and so
+      // in a session created offline, whose body waits in the pending list)
+      ...(method === "arc_length" ? { options: { mode: $("#setup-arc-mode").value } } : {}),
     };
     const key = outbox.uuid();
     body.notes = noteFor(key);
@@ -245,7 +252,8 @@ function initSetup() {
     }
     if (r.status === 0) addPending(key, body); // offline: created on the server by the next sync
     const id = r.ok ? r.data.id : null;
-    resetSession({ key, id, method, title: body.title, site, meteo, created_ms: Date.now(), started_at: body.started_at, status: "draft" });
+    resetSession({ key, id, method, title: body.title, site, meteo, options: body.options || {},
+      created_ms: Date.now(), started_at: body.started_at, status: "draft" });
     document.body.dataset.method = method;
     banner(id === null ? t("setup.pending") : t("setup.started", { id }));
     show(id === null ? "observe" : "plan");
@@ -304,7 +312,7 @@ async function boot() {
   initObserve();
   initResults();
   initSubmit();
-  document.addEventListener("starcal:reduced", (ev) => renderResult(ev.detail));
+  document.addEventListener("starcal:reduced", (ev) => renderResult(/** @type {CustomEvent} */ (ev).detail));
   $("#sessions-refresh").addEventListener("click", () => refreshSessionList(show));
   for (const b of $$("#tabs button")) b.addEventListener("click", () => show(b.dataset.view));
   renderClock();

@@ -1,6 +1,7 @@
 // History dashboard: pick an instrument or an observer (click 1) and read the verdict,
 // the control charts, the change band, pre/post pairs and validity; print the proof (click 2).
-import { api, el, initI18n, languageSwitch, me, showError, signOut, t, withLogin } from "./common.js";
+import { label } from "../enums.js";
+import { api, el, initI18n, languageSwitch, nightSwitch, me, showError, signOut, t, withLogin } from "./common.js";
 import { campaignsTable, expiryTable, nameOf, peCharts, pointingCharts, sessionsTable, verdictCard } from "./historyview.js";
 
 const main = document.getElementById("main");
@@ -88,14 +89,14 @@ async function renderView(view, st) {
 async function start() {
   await initI18n();
   document.title = `StarCal — ${t("review.title")}`;
-  for (const n of document.querySelectorAll("[data-i18n]")) n.textContent = t(n.dataset.i18n);
-  document.getElementById("lang").append(languageSwitch());
+  for (const n of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll("[data-i18n]"))) n.textContent = t(n.dataset.i18n);
+  document.getElementById("lang").append(languageSwitch(), " ", nightSwitch());
   const st = stateFromUrl();
   try {
     const facets = await withLogin(main, () => api("/api/v1/history/facets"));
     const user = await me();
     if (user) {
-      document.getElementById("who").append(`${user.username} (${user.role}) `,
+      document.getElementById("who").append(`${user.username} (${label("role", user.role)}) `,
         el("button", { type: "button", class: "secondary", id: "sign-out", onclick: signOut }, t("review.logout")));
     }
     const view = el("section", { id: "view" });
@@ -104,7 +105,7 @@ async function start() {
       delete st.instrument_id;
       delete st.observer_id;
       st[key] = String(id);
-      for (const b of main.querySelectorAll(".picker button")) {
+      for (const b of /** @type {NodeListOf<HTMLElement>} */ (main.querySelectorAll(".picker button"))) {
         b.setAttribute("aria-pressed", String(b.dataset.id === String(id)
           && key === (b.dataset.kind === "instrument" ? "instrument_id" : "observer_id")));
       }

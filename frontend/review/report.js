@@ -1,7 +1,8 @@
 // Printable calibration report: one session (?session=ID) or the history of an instrument or
 // an observer (?instrument_id=…, ?observer_id=…, with the dashboard's filters). Charts are
 // drawn static so that print / page.pdf gives a clean PDF (review.css @media print).
-import { api, el, fmt, initI18n, languageSwitch, showError, t, table2, withLogin } from "./common.js";
+import { label } from "../enums.js";
+import { api, el, fmt, initI18n, languageSwitch, nightSwitch, showError, t, table2, withLogin } from "./common.js";
 import { campaignsTable, expiryTable, nameOf, peCharts, peTables, pointingCharts, pointingTables, verdictCard } from "./historyview.js";
 import { headerFacts, instrumentName, provenanceBlock, renderPointingModel, renderResults, sightingsTable } from "./sessionview.js";
 
@@ -18,7 +19,7 @@ async function sessionReport(id) {
   const s = bundle.session;
   document.title = `StarCal — ${t("review.report_title")} #${id}`;
   const body = el("article", { id: "report" },
-    el("h1", { id: "report-title" }, `${t("review.report_title")} — ${instrumentName(bundle.names)} — ${s.method}`),
+    el("h1", { id: "report-title" }, `${t("review.report_title")} — ${instrumentName(bundle.names)} — ${label("method", s.method)}`),
     headerFacts(bundle));
   main.replaceChildren(body);
   await renderResults(body, bundle, { staticPlot: true });
@@ -27,7 +28,7 @@ async function sessionReport(id) {
     el("h2", {}, t("review.audit")),
     table2([t("review.when"), t("review.who"), t("review.what")],
       bundle.audit.filter((e) => e.entity === "sessions").map((e) => ({ cells: [e.at.replace("T", " ").slice(0, 19), e.username,
-        `${e.action}${e.after && e.after.review_comment ? ` — ${e.after.review_comment}` : ""}`] })), { id: "report-audit" }),
+        `${label("action", e.action)}${e.after && e.after.review_comment ? ` — ${e.after.review_comment}` : ""}`] })), { id: "report-audit" }),
     el("h2", {}, t("review.sightings")), sightingsTable(bundle.sightings),
     footer(`${t("review.session")} #${id} · ${t("review.software")} ${bundle.software_version}`));
 }
@@ -73,8 +74,8 @@ async function historyReport() {
 async function start() {
   document.getElementById("print").addEventListener("click", () => window.print());
   await initI18n();
-  for (const n of document.querySelectorAll("[data-i18n]")) n.textContent = t(n.dataset.i18n);
-  document.getElementById("lang").append(languageSwitch());
+  for (const n of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll("[data-i18n]"))) n.textContent = t(n.dataset.i18n);
+  document.getElementById("lang").append(languageSwitch(), " ", nightSwitch());
   try {
     if (params.get("session")) await sessionReport(Number(params.get("session")));
     else await historyReport();

@@ -59,6 +59,7 @@ const TABLE = {
     "setup.method": "Method",
     "setup.method.arc_length": "Star arc length (Polaris → star → Polaris)",
     "setup.method.equal_altitude": "Multi-star equal altitude",
+    "setup.method.time_angle": "Time angle (pointing model)",
     "setup.instrument": "Instrument",
     "setup.instrument_none": "(not in the register)",
     "setup.instrument_text": "Instrument (type / serial)",
@@ -80,6 +81,9 @@ const TABLE = {
     "setup.start": "Start session",
     "setup.started": "Session {id} started",
     "setup.current": "Current session: {id} · {method}",
+    "setup.arc_mode": "Arc-length reduction",
+    "setup.arc_mode.compensated": "Compensated: every reading's UTC, the stars' motion computed",
+    "setup.arc_mode.classic": "Classic: untimed pairs within each star's tolerance",
     "setup.pending": "Session kept on the tablet: it is created on the server as soon as it can be reached.",
     "setup.pending_id": "(not yet on the server)",
     "setup.update_meteo": "Update meteo",
@@ -225,6 +229,7 @@ const TABLE = {
     "setup.method": "方法",
     "setup.method.arc_length": "恒星角距法（北极星 → 恒星 → 北极星）",
     "setup.method.equal_altitude": "多星近似等高法",
+    "setup.method.time_angle": "时角法（指向模型）",
     "setup.instrument": "仪器",
     "setup.instrument_none": "（未登记）",
     "setup.instrument_text": "仪器（型号／编号）",
@@ -246,6 +251,9 @@ const TABLE = {
     "setup.start": "开始测段",
     "setup.started": "测段 {id} 已开始",
     "setup.current": "当前测段：{id} · {method}",
+    "setup.arc_mode": "角距法归算模式",
+    "setup.arc_mode.compensated": "补偿模式：使用每次读数的 UTC，计算恒星运动",
+    "setup.arc_mode.classic": "经典模式：各星容许时间内的不计时配对",
     "setup.pending": "测段已保存在本机：连上服务器后即自动创建。",
     "setup.pending_id": "（尚未上传服务器）",
     "setup.update_meteo": "更新气象",
@@ -423,12 +431,15 @@ export function untranslatedKeys(lang = "zh-CN") {
   return Object.keys(TABLE.en).filter((k) => !(k in (TABLE[lang] || {})));
 }
 
-/** Translate every element under ``root`` that carries data-i18n* attributes. */
+/** Translate every element under ``root`` that carries data-i18n* attributes.
+ *  @param {ParentNode} [root] */
 export function applyI18n(root = document) {
-  for (const el of root.querySelectorAll("[data-i18n]")) el.textContent = t(el.dataset.i18n);
-  for (const el of root.querySelectorAll("[data-i18n-placeholder]")) el.placeholder = t(el.dataset.i18nPlaceholder);
-  for (const el of root.querySelectorAll("[data-i18n-title]")) el.title = t(el.dataset.i18nTitle);
-  for (const el of root.querySelectorAll("[data-i18n-aria-label]")) {
+  /** @param {string} sel @returns {HTMLElement[]} */
+  const all = (sel) => Array.from(root.querySelectorAll(sel));
+  for (const el of all("[data-i18n]")) el.textContent = t(el.dataset.i18n);
+  for (const el of all("[data-i18n-placeholder]")) /** @type {HTMLInputElement} */ (el).placeholder = t(el.dataset.i18nPlaceholder);
+  for (const el of all("[data-i18n-title]")) el.title = t(el.dataset.i18nTitle);
+  for (const el of all("[data-i18n-aria-label]")) {
     el.setAttribute("aria-label", t(el.dataset.i18nAriaLabel));
   }
 }

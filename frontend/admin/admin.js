@@ -11,6 +11,9 @@ import { enumText } from "./show.js";
 
 const main = document.getElementById("main");
 
+/** @typedef {(section: HTMLElement, ctx: object) => Promise<void>} Render */
+
+/** [hash key, title key, render] of each section. @type {Array<[string, string, Render]>} */
 export const SECTIONS = [
   ["instruments", "admin.sec.instruments", (s, ctx) => renderRegister(s, INSTRUMENTS, ctx)],
   ["sites", "admin.sec.sites", (s, ctx) => renderRegister(s, SITES, ctx)],
@@ -52,7 +55,7 @@ async function show(nav, section, ctx) {
 async function start() {
   await initI18n();
   document.title = `StarCal — ${t("admin.title")}`;
-  for (const n of document.querySelectorAll("[data-i18n]")) n.textContent = t(n.dataset.i18n);
+  for (const n of /** @type {NodeListOf<HTMLElement>} */ (document.querySelectorAll("[data-i18n]"))) n.textContent = t(n.dataset.i18n);
   document.getElementById("lang").append(languageSwitch());
   let user;
   try {

@@ -9,6 +9,14 @@
 import { el, t } from "../review/common.js";
 import { fieldLabel, problems } from "./servererrors.js";
 
+/**
+ * @typedef {{name: string, type: string, required?: boolean, min?: number, max?: number, gt?: number,
+ *   minLength?: number, maxLength?: number, maxBytes?: number, pattern?: RegExp, patternChars?: string,
+ *   options?: () => Array<[unknown, string]>, cast?: string, nullable?: boolean, accept?: string,
+ *   label?: string | ((mode: string) => string), only?: string, hint?: string, wide?: boolean,
+ *   default?: unknown}} FieldSpec
+ */
+
 const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
 const INTEGER = /^[+-]?\d+$/;
 
@@ -43,6 +51,7 @@ function control(prefix, spec, value) {
   }
   if (spec.type === "file") return el("input", { ...common, type: "file", accept: spec.accept || null });
   if (spec.type === "textarea") return el("textarea", { ...common, rows: 2 }, shown(value));
+  /** @type {Record<string, string>} */
   const attrs = { ...common, value: shown(value), autocomplete: "off" };
   if (spec.type === "number") Object.assign(attrs, { type: "text", inputmode: "decimal" });
   else if (spec.type === "int") Object.assign(attrs, { type: "text", inputmode: "numeric" });
@@ -52,7 +61,12 @@ function control(prefix, spec, value) {
   return el("input", attrs);
 }
 
-/** A form for ``specs`` (mode "create" or "edit", ``record`` the stored row when editing). */
+/**
+ * A form for ``specs`` (mode "create" or "edit", ``record`` the stored row when editing).
+ * @param {{prefix: string, specs: FieldSpec[], record?: object | null, mode?: string,
+ *   onSubmit: (body: object, values: object) => Promise<void>, onCancel?: () => void,
+ *   validate?: (values: object, mode: string, record: object | null) => Array<{field: string, key: string, params?: object}>}} options
+ */
 export function buildForm({ prefix, specs, record = null, mode = "create", onSubmit, onCancel, validate }) {
   const live = specs.filter((s) => !s.only || s.only === mode);
   const summary = el("div", { class: "form-errors", id: `err-${prefix}`, role: "alert" });
@@ -101,7 +115,7 @@ export function buildForm({ prefix, specs, record = null, mode = "create", onSub
 export function readValues(prefix, specs) {
   const out = {};
   for (const spec of specs) {
-    const node = document.getElementById(inputId(prefix, spec.name));
+    const node = /** @type {HTMLInputElement | null} */ (document.getElementById(inputId(prefix, spec.name)));
     if (!node) continue;
     out[spec.name] = spec.type === "checkbox" ? node.checked
       : spec.type === "file" ? (node.files && node.files[0]) || ""

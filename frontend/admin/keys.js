@@ -8,6 +8,7 @@ import { cell, enumText, put, utc } from "./show.js";
 const SCOPES = ["ingest", "read", "account"];
 
 function specs(ctx) {
+  /** @type {import("./forms.js").FieldSpec[]} */
   const out = [
     { name: "name", type: "text", required: true, maxLength: 100 },
     { name: "scope", type: "select", required: true, default: "ingest", options: () => SCOPES.map((s) => [s, enumText("scope", s)]) },
@@ -53,7 +54,7 @@ export async function renderKeys(section, ctx) {
         await renderKeys(section, ctx);
         // the secret lives in this box only; "done" (or leaving the page) drops it for good
         document.getElementById("slot-keys").replaceChildren(onceBox(created, () => renderKeys(section, ctx)));
-        document.getElementById("key-secret").select();
+        /** @type {HTMLInputElement} */ (document.getElementById("key-secret")).select();
       },
     }));
   };

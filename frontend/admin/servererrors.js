@@ -12,7 +12,10 @@ const WHAT = {
   catalog: "admin.sec.catalogs", "EOP upload": "admin.sec.eop", observer: "admin.f.observer_id",
 };
 
-/** [regexp, key, (match) => params] tried in order; the first that matches wins. */
+/**
+ * [regexp, key, (match) => params] tried in order; the first that matches wins.
+ * @type {Array<[RegExp, string, ((m: RegExpMatchArray) => Record<string, string>)?]>}
+ */
 const PATTERNS = [
   [/^Input should be less than or equal to (.+)$/, "admin.s.le", (m) => ({ n: m[1] })],
   [/^Input should be greater than or equal to (.+)$/, "admin.s.ge", (m) => ({ n: m[1] })],

@@ -50,3 +50,13 @@ def test_a_broken_api_shape_fails_the_check(tmp_path):
     assert proc.returncode != 0
     assert "Type 'string' is not assignable to type 'number'" in proc.stdout
     assert "Property 'rol' does not exist" in proc.stdout
+
+
+def test_every_frontend_page_is_in_the_check():
+    """The admin pages (and every other page's scripts) are checked, not excluded."""
+    listed = {Path(line).resolve() for line in _tsc("-p", "tsconfig.json", "--listFilesOnly").stdout.splitlines()}
+    for page in ("admin", "review", "js"):
+        scripts = sorted((REPO / "frontend" / page).glob("*.js"))
+        assert scripts, page
+        missing = [s.name for s in scripts if s.resolve() not in listed]
+        assert not missing, f"frontend/{page}: {missing} not type-checked; see tsconfig.json include/exclude"

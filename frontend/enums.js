@@ -67,6 +67,35 @@ const WORDS = {
     sightings: ["sightings", "次观测"], stars: ["stars", "颗星"], groups: ["groups", "组"], fraction: ["fraction", "比例"],
   },
   phase: { pre: ["before", "检校前"], post: ["after", "检校后"] },
+  // rule ids of the rule sets (backend/starcal/standards/rulesets/*.json) and the pointing
+  // spec's failed limits (services/history.py spec_failed)
+  rule: {
+    sightings_per_star_min: ["sightings per star (min)", "每颗星观测次数（下限）"],
+    sightings_per_star_max: ["sightings per star (max)", "每颗星观测次数（上限）"],
+    stars_per_group_min: ["stars per group (min)", "每组星数（下限）"],
+    stars_per_group_max: ["stars per group (max)", "每组星数（上限）"],
+    sightings_per_group_min: ["sightings per group (min)", "每组观测次数（下限）"],
+    group_duration_max: ["group duration (max)", "每组观测时长（上限）"],
+    unit_weight_rms_max: ["unit-weight RMS (max)", "单位权中误差（上限）"],
+    group_sigma_longitude_max: ["group longitude σ (max)", "组经度中误差（上限）"],
+    group_sigma_latitude_max: ["group latitude σ (max)", "组纬度中误差（上限）"],
+    group_rejected_fraction_max: ["rejected sightings in a group (max)", "组内剔除比例（上限）"],
+    groups_per_night_max: ["groups per night (max)", "每晚组数（上限）"],
+    nights_min: ["nights at a point (min)", "一点夜数（下限）"],
+    groups_min: ["groups at a point (min)", "一点总组数（下限）"],
+    rejected_groups_fraction_max: ["rejected groups at a point (max)", "舍星组比例（上限）"],
+    point_sigma_latitude_max: ["point latitude σ (max)", "点纬度中误差（上限）"],
+    point_sigma_longitude_max: ["point longitude σ (max)", "点经度中误差（上限）"],
+    group_deviation_longitude_max: ["group longitude deviation (max)", "组经度偏差（上限）"],
+    group_deviation_latitude_max: ["group latitude deviation (max)", "组纬度偏差（上限）"],
+    personal_equation_change_max: ["personal equation change (max)", "人仪差变动（上限）"],
+    calibration_interval_max: ["months between calibrations (max)", "两次标定间隔（上限）"],
+    same_observer: ["same observer before and after", "前后同一观测员"],
+    same_instrument: ["same instrument before and after", "前后同一仪器"],
+    pointing_error: ["pointing error |Δ|", "指向误差 |Δ|"],
+    sigma: ["σ", "σ"],
+    rms: ["RMS", "RMS"],
+  },
 };
 
 registerMessages(Object.fromEntries(["en", "zh-CN"].map((lang, i) => [lang, Object.fromEntries(
@@ -85,6 +114,11 @@ export function label(kind, value) {
   if (value === null || value === undefined || value === "") return "";
   const known = WORDS[kind]?.[String(value)];
   return known ? t(`enum.${kind}.${value}`) : String(value);
+}
+
+/** A comma-separated list of rule ids ("groups_min, nights_min") in words. */
+export function ruleList(text) {
+  return String(text || "").split(/,\s*/).filter(Boolean).map((r) => label("rule", r)).join(", ");
 }
 
 /** Plotly's calendar words and date formats in the interface language (plotly.js locale). */

@@ -295,7 +295,7 @@ function renderResult(red) {
   out.replaceChildren(...lines);
   const checks = rep.checks || [];
   table($("#checks-table"), [t("results.rule"), t("results.value"), t("results.limit"), t("results.passed")],
-    checks.map((c) => ({ cells: [c.rule, typeof c.value === "number" ? fmt(c.value, 3) : String(c.value), `${c.limit} ${c.unit || ""}`, c.passed ? "✓" : "✗"], c })),
+    checks.map((c) => ({ cells: [label("rule", c.rule), typeof c.value === "number" ? fmt(c.value, 3) : String(c.value), `${c.limit} ${c.unit || ""}`, c.passed ? "✓" : "✗"], c })),
     (r) => (r.c.passed ? "" : "flag"));
 }
 

@@ -1,5 +1,5 @@
 // History views shared by the dashboard and the printable history report.
-import { label } from "../enums.js";
+import { label, ruleList } from "../enums.js";
 import { el, fmt, passFail, t, table2 } from "./common.js";
 import { changeChart, controlChart, draw } from "./charts.js";
 
@@ -46,11 +46,24 @@ export function verdictBadge(kind, value) {
   return el("span", { class: `${cls} verdict-${kind}`, dataset: { verdict: value || "" } }, t(`review.${kind}_${value}`));
 }
 
+/**
+ * The personal equation's rule source ("GB/T 17943-2000 grade 2: personal_equation_change_max,
+ * calibration_interval_max", services/history.py pe_rules) with the rules in words.
+ * @param {{source?: string, grade?: number} | null | undefined} rules
+ */
+export function ruleSourceText(rules) {
+  const source = String((rules && rules.source) || "");
+  const m = source.match(/^(.*?) grade (\d+): (.*)$/);
+  if (!m) return ruleList(source);
+  return `${m[1]} ${t("review.grade")} ${m[2]}: ${ruleList(m[3])}`;
+}
+
 /** A server problem {code, parameters} in the page's language, with display names. */
 export function problemText(names, d) {
   const params = { ...d, instrument: nameOf(names, "instruments", d.instrument_id),
     observer: nameOf(names, "observers", d.observer_id),
-    quantity: d.quantity ? t(QUANTITY_LABEL[d.quantity]) : "" };
+    quantity: d.quantity ? t(QUANTITY_LABEL[d.quantity]) : "",
+    rules: ruleList(d.rules), failed: Array.isArray(d.failed) ? ruleList(d.failed.join(", ")) : d.failed };
   const text = t(`review.reason.${d.code}`, params);
   return text === `review.reason.${d.code}` ? d.text : text;
 }

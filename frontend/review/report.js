@@ -3,7 +3,7 @@
 // drawn static so that print / page.pdf gives a clean PDF (review.css @media print).
 import { label } from "../enums.js";
 import { api, el, fmt, initI18n, languageSwitch, nightSwitch, showError, t, table2, withLogin } from "./common.js";
-import { campaignsTable, expiryTable, nameOf, peCharts, peTables, pointingCharts, pointingTables, verdictCard } from "./historyview.js";
+import { campaignsTable, expiryTable, nameOf, ruleSourceText, peCharts, peTables, pointingCharts, pointingTables, verdictCard } from "./historyview.js";
 import { headerFacts, instrumentName, provenanceBlock, renderPointingModel, renderResults, sightingsTable } from "./sessionview.js";
 
 const main = document.getElementById("main");
@@ -61,7 +61,7 @@ async function historyReport() {
   body.append(pointingTables(pointing));
   await peCharts(body, pe, { all: true, staticPlot: true });
   body.append(peTables(pe));
-  const rules = pe.series.length ? pe.series[0].rules.source : "";
+  const rules = pe.series.length ? ruleSourceText(pe.series[0].rules) : "";
   body.append(campaignsTable(camp), expiryTable(exp),
     el("section", { id: "provenance" }, el("h2", {}, t("review.provenance")),
       el("dl", { class: "kv" },

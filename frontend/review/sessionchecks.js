@@ -1,8 +1,9 @@
 // One session on the review page: its two verdicts (GET /api/v1/history/sessions/{id}), the
 // readings its reduction rejected with the suggested identification (report.rejected), and the
 // supervisor's exclude / restore of a sighting with a reason (a new reduction version).
+import { label } from "../enums.js";
 import { api, el, fmt, t, table2 } from "./common.js";
-import { verdictBadge as badge } from "./historyview.js";
+import { ruleSourceText, verdictBadge as badge } from "./historyview.js";
 
 const QUANTITY = { arc_delta: "review.arc_delta", ta_daz_cos_el: "review.ta_daz_cos_el", ta_del: "review.ta_del" };
 
@@ -10,7 +11,7 @@ function failedText(codes) {
   return (codes || []).map((c) => {
     const key = `review.spec_failed.${c}`;
     const text = t(key);
-    return text === key ? c : text;
+    return text === key ? label("rule", c) : text;
   }).join(", ");
 }
 
@@ -31,7 +32,7 @@ export function sessionVerdicts(v) {
   const pe = v.personal_equation;
   if (pe) {
     rows.push({ ...pe, quantity: "personal_equation", label: t("review.personal_equation"), value: `${fmt(pe.personal_equation_s, 3)} s`,
-      limits: pe.rules.source, digits: 3 });
+      limits: ruleSourceText(pe.rules), digits: 3 });
   }
   const section = el("section", { id: "session-verdicts", class: "card" }, el("h2", {}, t("review.session_verdicts")));
   if (!rows.length) {

@@ -71,7 +71,7 @@ export function checksTable(report) {
   const lim = (c) => (typeof c.limit === "number" ? `${c.op || ""} ${c.limit}` : JSON.stringify(c.limit));
   return table2([t("review.rule"), t("review.group"), t("review.value"), t("review.limit"), "", t("review.result")],
     checks.map((c) => ({ attrs: { class: c.passed ? "" : "rejected", dataset: { rule: c.rule } },
-      cells: [el("span", { title: c.text || "" }, c.rule), c.group ?? "", typeof c.value === "number" ? fmt(c.value, 3) : String(c.value),
+      cells: [el("span", { title: c.text || "" }, label("rule", c.rule)), c.group ?? "", typeof c.value === "number" ? fmt(c.value, 3) : String(c.value),
         lim(c), label("unit", c.unit), passFail(c.passed)] })), { id: "checks-table" });
 }
 
@@ -88,7 +88,7 @@ function flaggedList(report) {
   }
   for (const g of report.groups || []) {
     for (const r of g.rejected || []) items.push([`${t("review.group")} ${g.group}`, r.target, fmt(r.residual_arcsec, 2), r.reason]);
-    if (g.rejected_group) items.push([`${t("review.group")} ${g.group}`, "", "", (g.failed_rules || []).join(", ")]);
+    if (g.rejected_group) items.push([`${t("review.group")} ${g.group}`, "", "", (g.failed_rules || []).map((r) => label("rule", r)).join(", ")]);
   }
   for (const s of report.skipped || []) items.push([`#${s.index}`, s.target || "", "", s.reason]);
   return table2(["", t("review.target"), t("review.residual"), t("review.reason")],

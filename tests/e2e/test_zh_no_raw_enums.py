@@ -3,7 +3,10 @@ dashboard (charts included), a session page with its audit table (an exclusion, 
 status changes) and the printable report are read in zh-CN, and their visible text (and the
 text plotly draws in the charts: axis dates, legends) must not carry a server value as it is
 ("arc_length", "approved", "compensated", "status:submitted", "create"...) nor an English
-month name. The same walk in English does see the words, so the check can fail."""
+month name, nor a rule id of a shipped rule set ("personal_equation_change_max"; the ids come
+from the backend's rule sets, so a new rule is checked without editing this file). The same walk
+in English does see the words, so the check can fail; the rule ids are in the pages (the checks
+table's data-rule), so the rule check can fail too."""
 
 from __future__ import annotations
 
@@ -13,6 +16,7 @@ import pytest
 from e2e_support import ADMIN_PASSWORD, LANDSCAPE
 from field_ui import login
 from review_seed import seeded_once, sign_in
+from starcal.standards.checker import list_rule_sets, load_rule_set
 
 pytestmark = pytest.mark.browser
 
@@ -21,6 +25,9 @@ RAW = re.compile(
     r"|create|update|exclude|include|status:\w+|four-eyes-override|sessions|sightings|reductions"
     r"|bracketed|preceding|following|observer|supervisor|admin)\b"
     r"|\b(Jan|Feb|Mar|Apr|May|Jun|Jul|Aug|Sep|Oct|Nov|Dec)\b")
+
+RULE_IDS = sorted({r.id for s in list_rule_sets() for r in load_rule_set(s["name"], s["grade"]).rules})
+RULE = re.compile(r"\b(" + "|".join(map(re.escape, RULE_IDS)) + r")\b")
 
 
 def _visible(page, names: list[str]) -> str:
@@ -34,7 +41,12 @@ def _visible(page, names: list[str]) -> str:
 
 def _raw_tokens(page, names: list[str]) -> list[str]:
     text = _visible(page, names)
-    return sorted({m.group(0) for m in RAW.finditer(text)})
+    return sorted({m.group(0) for pattern in (RAW, RULE) for m in pattern.finditer(text)})
+
+
+def _rule_ids_in_page(page) -> set[str]:
+    """The rule ids the page holds (the checks table's data-rule), shown or not."""
+    return set(page.eval_on_selector_all("[data-rule]", "ns => ns.map(n => n.dataset.rule)"))
 
 
 def _free_text(api_client, seeded) -> list[str]:
@@ -60,6 +72,7 @@ def _walk(page, seeded, names: list[str], lang: str, test_output) -> dict[str, l
         page.wait_for_selector("#audit-table")
         page.wait_for_selector(".js-plotly-plot")
         found[f"session {sid}"] = _raw_tokens(page, names)
+        found[f"rule ids in session {sid}"] = sorted(_rule_ids_in_page(page))
     page.screenshot(path=str(test_output / f"enums-{lang}-session.png"), full_page=True)
     sign_in(page, f"/review/report.html?session={seeded.arc_sessions[0]}&{q}", seeded.supervisor)
     found["report"] = _raw_tokens(page, names)
@@ -87,6 +100,11 @@ def test_zh_cn_pages_show_no_raw_enum_values(new_context, server_url, api_client
     seen = {tok for toks in english.values() for tok in toks}
     assert {"approved", "submitted"} <= seen, english
     assert any(RAW.fullmatch(tok) and tok[0].isupper() for tok in seen), english  # a month name
+    held = {tok for k, toks in english.items() if k.startswith("rule ids") for tok in toks}
+    assert len(RULE_IDS) >= 20 and held and held <= set(RULE_IDS), (RULE_IDS, held)  # the rules are there
     chinese = _walk(page, seeded, _free_text(api_client, seeded), "zh-CN", test_output)
-    assert chinese == {k: [] for k in chinese}, chinese
+    assert {k: v for k, v in chinese.items() if k.startswith("rule ids")} == {
+        k: v for k, v in english.items() if k.startswith("rule ids")}
+    shown = {k: v for k, v in chinese.items() if not k.startswith("rule ids")}
+    assert shown == {k: [] for k in shown}, shown
     assert ADMIN_PASSWORD not in page.inner_text("body")

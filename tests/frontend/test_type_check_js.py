@@ -54,7 +54,8 @@ def test_a_broken_api_shape_fails_the_check(tmp_path):
 
 def test_every_frontend_page_is_in_the_check():
     """The admin pages (and every other page's scripts) are checked, not excluded."""
-    listed = {Path(line).resolve() for line in _tsc("-p", "tsconfig.json", "--listFilesOnly").stdout.splitlines()}
+    files = _tsc("-p", "tsconfig.json", "--listFilesOnly").stdout.splitlines()
+    listed = {Path(line).resolve() for line in files}
     for page in ("admin", "review", "js"):
         scripts = sorted((REPO / "frontend" / page).glob("*.js"))
         assert scripts, page

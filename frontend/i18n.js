@@ -189,6 +189,9 @@ const TABLE = {
     "errors.required": "Required",
     "errors.network": "The server cannot be reached; the data stays on this tablet.",
     "errors.auth": "Sign in again: the token has expired.",
+    "errors.sighting": "sighting {n}",
+    "errors.group": "group",
+    "errors.utc": "time (UTC)",
   },
   "zh-CN": {
     "app.title": "StarCal 野外",
@@ -359,6 +362,9 @@ const TABLE = {
     "errors.required": "必填",
     "errors.network": "无法连接服务器；数据保留在本机。",
     "errors.auth": "令牌已过期，请重新登录。",
+    "errors.sighting": "第 {n} 条观测",
+    "errors.group": "组",
+    "errors.utc": "时刻（UTC）",
   },
 };
 

@@ -17,7 +17,7 @@ import { addPending, noteFor } from "./sessions.js";
 import { resetSession, save, state } from "./state.js";
 import { initSubmit, refreshSubmit } from "./submit.js";
 import { onSyncChange, startSync, syncNow } from "./sync.js";
-import { $, $$, banner, clearProblems, fmt, h, readValue, showProblems, table } from "./ui.js";
+import { $, $$, banner, clearProblems, fmt, h, problemText, readValue, showProblems, table } from "./ui.js";
 import { keepAwake } from "./wakelock.js";
 
 const VIEWS = ["login", "setup", "plan", "observe", "results", "sessions"];
@@ -93,7 +93,7 @@ function initHeader() {
       banner(t("errors.auth"));
       show("login");
     } else if (err && err.status >= 400) {
-      banner(err.problems.map((p) => (p.field ? t("errors.field", p) : p.message)).join(" · "));
+      banner(err.problems.map(problemText).join(" · "));
     }
   });
 }

@@ -21,7 +21,7 @@ import { checkReading, showWrongStar } from "./wrongstar.js";
 import { save, state } from "./state.js";
 import { FROZEN, statusText } from "./submit.js";
 import { lastError, syncNow } from "./sync.js";
-import { $, banner, clearProblems, fmt, h, readValue, showProblems, table } from "./ui.js";
+import { $, banner, clearProblems, fmt, h, problemText, readValue, showProblems, table } from "./ui.js";
 
 let mark = null; // {ms}
 let rows = []; // outbox records of the current session the server has not refused
@@ -433,7 +433,7 @@ function renderSightings() {
 
 function rejectedCell(r) {
   const btn = h("button", { type: "button", class: "discard", "data-client-id": r.client_id }, `✗ ${t("observe.discard_rejected")}`);
-  btn.title = r.rejected.map((p) => (p.field ? `${p.field}: ${p.message}` : p.message)).join("; ");
+  btn.title = r.rejected.map(problemText).join("; ");
   btn.addEventListener("click", async () => {
     await outbox.discard(r.client_id);
     await refreshObserve();

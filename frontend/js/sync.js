@@ -62,7 +62,11 @@ export function syncNow() {
               }
               for (const [cid, problems] of bad) await markRejected(cid, problems);
               const rest = batch.filter((r) => !bad.has(r.client_id));
-              lastError = bad.size ? { status: 422, problems: [...bad.values()].flat(), rejected: [...bad.keys()] } : res;
+              // the banner names each by the tablet's own number (seq), the record keeps its field
+              const seqOf = new Map(batch.map((r) => [r.client_id, r.seq]));
+              const named = [...bad].flatMap(([cid, ps]) => ps.map((p) => ({ ...p,
+                field: `sightings[${seqOf.get(cid) - 1}]${p.field ? `.${p.field}` : ""}` })));
+              lastError = bad.size ? { status: 422, problems: named, rejected: [...bad.keys()] } : res;
               if (bad.size && rest.length) {
                 res = await syncBatch(sid, rest);
                 if (!res.ok) lastError = res;

@@ -44,6 +44,56 @@ export function clearProblems(root) {
   for (const el of $$(".field-error.inline-problem", root)) el.remove();
 }
 
+/** The form label (i18n key) of each field the server or the tablet can name in a problem. */
+const FIELD_KEYS = {
+  username: "login.username", password: "login.password",
+  method: "setup.method", "options.mode": "setup.arc_mode", instrument_id: "setup.instrument",
+  title: "setup.instrument_text", instrument: "setup.instrument", observer_id: "setup.observer",
+  site_id: "setup.site", site: "setup.site", "site.latitude_deg": "setup.latitude",
+  "site.longitude_deg": "setup.longitude", "site.height_m": "setup.height", latitude_deg: "setup.latitude",
+  longitude_deg: "setup.longitude", height_m: "setup.height", "site.approximate": "setup.approximate",
+  temperature_c: "setup.temperature", pressure_hpa: "setup.pressure", relative_humidity: "setup.humidity",
+  "meteo.temperature_c": "setup.temperature", "meteo.pressure_hpa": "setup.pressure",
+  "meteo.relative_humidity": "setup.humidity",
+  start_utc: "plan.start", window_s: "plan.window", n_stars: "plan.n_stars", max_mag: "plan.max_mag",
+  min_elevation_deg: "plan.min_el", max_elevation_deg: "plan.max_el", altitude_deg: "plan.altitude",
+  target: "observe.target", azimuth_deg: "observe.azimuth", elevation_deg: "observe.elevation",
+  face: "observe.face", utc: "errors.utc", group: "errors.group",
+};
+
+function shortLabel(key) {
+  return t(key).replace(/\s*[（(][^（()）]*[）)]\s*$/, "");
+}
+
+/**
+ * A problem's field path in the user's words: "sightings[3].elevation_deg" → "sighting 4 ·
+ * Elevation" ("第 4 条观测 · 高度角"), "site.latitude_deg" → "Latitude". A path it does not know
+ * is shown as it came (so nothing is hidden).
+ * @param {string | null | undefined} path
+ * @returns {string}
+ */
+export function fieldLabel(path) {
+  if (!path) return "";
+  let rest = String(path).replace(/^body\./, "");
+  const parts = [];
+  const m = /^sightings\[(\d+)\]\.?(.*)$/.exec(rest);
+  if (m) {
+    parts.push(t("errors.sighting", { n: Number(m[1]) + 1 }));
+    rest = m[2];
+  }
+  if (rest) {
+    const key = FIELD_KEYS[rest] || FIELD_KEYS[rest.split(".").pop()];
+    parts.push(key ? shortLabel(key) : rest);
+  }
+  return parts.join(" · ");
+}
+
+/** "Label: message" of one {field, message} problem (just the message without a field). */
+export function problemText(p) {
+  if (p.message === "network") return t("errors.network");
+  return p.field ? t("errors.field", { field: fieldLabel(p.field), message: p.message }) : p.message;
+}
+
 function fieldMatches(inputField, problemField) {
   if (!problemField || !inputField) return false;
   const p = problemField.replace(/^sightings\[\d+\]\./, "").replace(/^body\./, "");
@@ -66,8 +116,7 @@ export function showProblems(root, problems) {
       }
       slot.textContent = p.message === "network" ? t("errors.network") : p.message;
     } else {
-      leftovers.push(p.message === "network" ? t("errors.network")
-        : p.field ? t("errors.field", { field: p.field, message: p.message }) : p.message);
+      leftovers.push(problemText(p));
     }
   }
   if (general) general.textContent = leftovers.join(" · ");

@@ -2,7 +2,8 @@
 with its ``params`` from frontend/servermessages.js, not the server's English text.
 
 In a zh-CN browser: the field app's planner refusal (a range with its limit) and an unknown
-star (the typed name and the server's suggestions), a review page's 404 (the record kind
+star (the typed name and the server's suggestions; the banner names the reading "第 1 条观测 ·
+目标", not "sightings[0].target"), a review page's 404 (the record kind
 translated, the id filled in) and an admin form's 409 (the duplicate name filled in) all read
 in Chinese, with none of the English wording of the same answers.
 """
@@ -57,6 +58,12 @@ def test_field_app_shows_the_servers_refusals_in_chinese_with_their_params(new_c
     assert text.startswith("未知恒星 'Polarix'。您是否指：") and "Polaris" in text, text
     _no_english(text, ["unknown star 'Polarix'. Did you mean: Polaris? Use a HIP number (e.g. 'HIP 11767'), "
                        "a proper name, a Bayer designation or a Chinese name"])
+    # the banner names the refused reading by the tablet's number and its field by the form's label
+    banner = page.locator("#banner")
+    page.wait_for_function("document.querySelector('#banner').innerText.includes('Polarix')")
+    btext = banner.inner_text()
+    assert btext.startswith("第 1 条观测 · 目标："), btext
+    assert not re.search(r"sightings\[|\btarget\b|_deg\b", btext), btext
     page.screenshot(path=str(test_output / "server-messages-field-zh-CN.png"), full_page=True)
 
 

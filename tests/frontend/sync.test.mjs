@@ -80,6 +80,8 @@ test("a refused reading is kept aside with the server's message; the rest of its
   assert.equal(bad.data.azimuth_deg, 361);
   assert.deepEqual(bad.rejected, [{ field: "azimuth_deg", message: "azimuth_deg must be in [0, 360)" }]);
   assert.deepEqual(lastError.rejected, [bad.client_id]);
+  // the banner's problem names the reading by the tablet's own number (seq), not the batch index
+  assert.deepEqual(lastError.problems, [{ field: `sightings[${bad.seq - 1}].azimuth_deg`, message: "azimuth_deg must be in [0, 360)" }]);
   server.posts.length = 0;
   assert.equal(await syncNow(), 1); // never re-sent until the crew discards or fixes it
   assert.deepEqual(server.posts, []);

@@ -6,7 +6,13 @@
 // session opened from the list, never shows the plan or targets of the one before.
 
 const KEY = "starcal.field";
-const KEEP_PLANS = 6; // plans kept for the most recent sessions (≈ 50 kB each)
+// Plans kept for the most recent sessions. An arc-length plan carries its bright-star table:
+// ≈ 80–90 kB of JSON for a 1 h window (79 k characters at 40° N, 2026-12-14), ≈ 200 kB for the
+// planner's longest window (6 h); measured by tests/e2e/test_field_plan_budget.py. Six kept plans plus the current one stay within
+// PLANS_BUDGET_CHARS, well under Chromium's 5 M characters of localStorage per origin (the
+// token, registers and session list share it); setPlan drops the oldest beyond the budget.
+const KEEP_PLANS = 6;
+const PLANS_BUDGET_CHARS = 2_000_000;
 
 const DEFAULT = { session: null, plan: null, plans: {}, arc: { step: 0 }, ea: { group: "1", groups: ["1"], star: null, group_started: {} } };
 
@@ -34,7 +40,14 @@ export function setPlan(plan) {
   if (state.session) {
     const plans = { ...(state.plans || {}), [state.session.key]: plan };
     const keys = Object.keys(plans).sort((a, b) => (plans[b].fetched_ms || 0) - (plans[a].fetched_ms || 0));
-    state.plans = Object.fromEntries(keys.slice(0, KEEP_PLANS).map((k) => [k, plans[k]]));
+    const kept = [];
+    let chars = JSON.stringify(plan).length; // state.plan is stored besides its copy in plans
+    for (const k of keys.slice(0, KEEP_PLANS)) {
+      chars += JSON.stringify(plans[k]).length;
+      if (chars > PLANS_BUDGET_CHARS && k !== state.session.key) break;
+      kept.push(k);
+    }
+    state.plans = Object.fromEntries(kept.map((k) => [k, plans[k]]));
   }
   save();
 }

@@ -183,3 +183,7 @@ def test_every_node_test_file_has_its_wrapper():
     me = "test_every_node_test_file_has_its_wrapper"
     wrapped = sorted(n.removeprefix("test_") for n in globals() if n.startswith("test_") and n != me)
     assert files == wrapped
+
+
+def test_fieldstate(tmp_path):
+    assert run_node("fieldstate", None, tmp_path) == 3

@@ -17,7 +17,7 @@ import { addPending, noteFor } from "./sessions.js";
 import { resetSession, save, state } from "./state.js";
 import { initSubmit, refreshSubmit } from "./submit.js";
 import { onSyncChange, startSync, syncNow } from "./sync.js";
-import { $, $$, banner, clearProblems, fmt, h, readValue, showProblems, table } from "./ui.js";
+import { $, $$, banner, clearProblems, fmt, h, problemText, readValue, showProblems, table } from "./ui.js";
 import { keepAwake } from "./wakelock.js";
 
 const VIEWS = ["login", "setup", "plan", "observe", "results", "sessions"];
@@ -93,7 +93,7 @@ function initHeader() {
       banner(t("errors.auth"));
       show("login");
     } else if (err && err.status >= 400) {
-      banner(err.problems.map((p) => (p.field ? t("errors.field", p) : p.message)).join(" · "));
+      banner(err.problems.map(problemText).join(" · "));
     }
   });
 }
@@ -295,7 +295,7 @@ function renderResult(red) {
   out.replaceChildren(...lines);
   const checks = rep.checks || [];
   table($("#checks-table"), [t("results.rule"), t("results.value"), t("results.limit"), t("results.passed")],
-    checks.map((c) => ({ cells: [c.rule, typeof c.value === "number" ? fmt(c.value, 3) : String(c.value), `${c.limit} ${c.unit || ""}`, c.passed ? "✓" : "✗"], c })),
+    checks.map((c) => ({ cells: [label("rule", c.rule), typeof c.value === "number" ? fmt(c.value, 3) : String(c.value), `${c.limit} ${c.unit || ""}`, c.passed ? "✓" : "✗"], c })),
     (r) => (r.c.passed ? "" : "flag"));
 }
 

@@ -482,6 +482,9 @@ MESSAGES: dict[str, str] = {
         "a {what} named {other!r} exists (names are compared after Unicode NFKC normalisation)"
     ),
     "registers.no_site": "no site with id {site_id}",
+    "registers.null_required": (
+        "{field} cannot be cleared: send a value, or leave the field out to keep it unchanged"
+    ),
     "registers.serial_exists": "an instrument with serial {serial!r} exists",
     "request.duplicate_key": "the key {key!r} is given twice in one JSON object: send each field once",
     "request.finite_number": "must be a finite number (NaN and Infinity are not accepted)",

@@ -19,7 +19,7 @@ from ..db import sessions as session_store
 from ..db.base import utcnow
 from ..errors import InputError
 from ..registry_names import registry_name
-from ..schemas import INSTRUMENT_LIMIT_FIELDS, CampaignOut, both_or_neither_deflection, text_problem
+from ..schemas import CampaignOut, both_or_neither_deflection, text_problem
 from .common import Caller, check_references, commit, get_or_404
 from .errors import ApiError, conflict
 
@@ -46,7 +46,19 @@ def create(db: Session, who: Caller, row: audit_log.Row) -> audit_log.Row:
     return row
 
 
+def refuse_null_required(model: type[audit_log.Row], values: dict[str, Any]) -> None:
+    """422 naming the first field sent as an explicit null whose column is not nullable.
+
+    A PATCH body's absent field is left unchanged; an explicit null clears a nullable column.
+    """
+    columns = model.__table__.columns
+    for key, value in values.items():
+        if value is None and key in columns and not columns[key].nullable:
+            raise ApiError.of(422, "registers.null_required", key, field=key)
+
+
 def update(db: Session, who: Caller, row: audit_log.Row, values: dict[str, Any]) -> audit_log.Row:
+    refuse_null_required(type(row), values)
     audit_log.update(db, who, row, values)
     commit(db)
     return row
@@ -81,7 +93,7 @@ def create_base_point(db: Session, who: Caller, values: dict[str, Any]) -> m.Bas
 
 
 def patch_base_point(db: Session, who: Caller, base_point_id: int, values: dict[str, Any]) -> m.BasePoint:
-    """``values``: the fields sent (a null deflection component clears it: astronomical again)."""
+    """``values``: the fields sent; a null clears ``site_id``, a σ or the deflection (astronomical again)."""
     row = get_or_404(db, m.BasePoint, base_point_id, "base point")
     if "name" in values:
         values["name"] = unique_name(db, m.BasePoint, values["name"], "base point", row.id)
@@ -102,10 +114,9 @@ def create_instrument(db: Session, who: Caller, values: dict[str, Any]) -> m.Ins
 
 
 def patch_instrument(db: Session, who: Caller, instrument_id: int, values: dict[str, Any]) -> m.Instrument:
-    """``values``: the fields sent; a null clears a limit, other nulls are left out."""
+    """``values``: the fields sent; a null clears a limit or the camera, on a required field 422."""
     row = get_or_404(db, m.Instrument, instrument_id, "instrument")
-    changes = {k: v for k, v in values.items() if v is not None or k in INSTRUMENT_LIMIT_FIELDS}
-    return update(db, who, row, changes)
+    return update(db, who, row, values)
 
 
 # --- campaigns ------------------------------------------------------------------------------

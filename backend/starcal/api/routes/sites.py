@@ -37,7 +37,7 @@ def get_site(site_id: PathId, who: CurrentUser, db: DbSession) -> m.Site:
 
 @router.patch("/sites/{site_id}", response_model=SiteOut)
 def patch_site(site_id: PathId, body: SitePatch, who: Supervisor, db: DbSession) -> m.Site:
-    return service.patch_site(db, who, site_id, body.model_dump(exclude_unset=True, exclude_none=True))
+    return service.patch_site(db, who, site_id, body.model_dump(exclude_unset=True))
 
 
 @router.get("/base-points", response_model=list[BasePointOut])
@@ -58,8 +58,4 @@ def get_base_point(base_point_id: PathId, who: CurrentUser, db: DbSession) -> m.
 @router.patch("/base-points/{base_point_id}", response_model=BasePointOut)
 def patch_base_point(base_point_id: PathId, body: BasePointPatch, who: Supervisor,
                      db: DbSession) -> m.BasePoint:
-    values = body.model_dump(exclude_unset=True, exclude_none=True)
-    for k in ("deflection_xi_arcsec", "deflection_eta_arcsec"):  # null clears (astronomical again)
-        if k in body.model_fields_set:
-            values[k] = getattr(body, k)
-    return service.patch_base_point(db, who, base_point_id, values)
+    return service.patch_base_point(db, who, base_point_id, body.model_dump(exclude_unset=True))

@@ -5,7 +5,8 @@
 // A spec: {name, type: text|password|textarea|number|int|select|checkbox|date|file, required, min,
 // max, gt, minLength, maxLength, pattern (RegExp), patternChars, options: () => [[value, label]],
 // cast: "int" (select), nullable (empty sends null on PATCH), label: key | (mode) => key,
-// only: "create" | "edit", hint: key}. Names with a dot ("camera.rotation_deg") form an object.
+// only: "create" | "edit", hint: key, clears: group (a checkbox that, checked, sends the group
+// as null on PATCH)}. Names with a dot ("camera.rotation_deg") form an object.
 import { el, t } from "../review/common.js";
 import { fieldLabel, problems } from "./servererrors.js";
 
@@ -14,7 +15,7 @@ import { fieldLabel, problems } from "./servererrors.js";
  *   minLength?: number, maxLength?: number, maxBytes?: number, pattern?: RegExp, patternChars?: string,
  *   options?: () => Array<[unknown, string]>, cast?: string, nullable?: boolean, accept?: string,
  *   label?: string | ((mode: string) => string), only?: string, hint?: string, wide?: boolean,
- *   default?: unknown}} FieldSpec
+ *   default?: unknown, clears?: string}} FieldSpec
  */
 
 const NUMBER = /^[+-]?(\d+\.?\d*|\.\d+)([eE][+-]?\d+)?$/;
@@ -181,19 +182,25 @@ export function createBody(specs, values) {
   const body = {};
   for (const spec of specs) {
     const v = typed(spec, values[spec.name]);
-    if (v === null) continue;
+    if (v === null || spec.clears) continue;
     setPath(body, spec.name, v);
   }
   return body;
 }
 
 /** PATCH body: the fields that differ from ``record``; an emptied optional field sends null
- * (text fields send ""), a password only when one was typed. Dotted groups go whole. */
+ * (text fields send ""), a password only when one was typed. Dotted groups go whole; a group
+ * emptied, or its ``clears`` box checked, sends null (the server clears it). */
 export function patchBody(specs, values, record) {
   const body = {};
   const groups = new Set();
+  const cleared = new Set();
   for (const spec of specs) {
     const raw = values[spec.name];
+    if (spec.clears) {
+      if (raw) cleared.add(spec.clears);
+      continue;
+    }
     if (spec.name.includes(".")) {
       groups.add(spec.name.split(".")[0]);
       continue;
@@ -217,9 +224,12 @@ export function patchBody(specs, values, record) {
       if (v !== null) obj[spec.name.slice(group.length + 1)] = v;
     }
     const before = record[group] || null;
-    const now = Object.keys(obj).length ? obj : null;
-    if (now && JSON.stringify(normal(now)) !== JSON.stringify(normal(before || {}))) body[group] = now;
+    const now = Object.keys(obj).length && !cleared.has(group) ? obj : null;
+    if (now === null) {
+      if (before !== null) body[group] = null;
+    } else if (JSON.stringify(normal(now)) !== JSON.stringify(normal(before || {}))) body[group] = now;
   }
+  for (const group of cleared) if (!groups.has(group) && record[group] != null) body[group] = null;
   return body;
 }
 

@@ -46,6 +46,7 @@ export const INSTRUMENTS = {
     { name: "camera.plate_scale_arcsec_per_px", type: "number", gt: 0, max: 3600 },
     { name: "camera.field_of_view_x_arcsec", type: "number", gt: 0, max: 648000 },
     { name: "camera.field_of_view_y_arcsec", type: "number", gt: 0, max: 648000 },
+    { name: "no_camera", type: "checkbox", only: "edit", clears: "camera", hint: "admin.hint.no_camera" },
     { name: "notes", type: "textarea", maxLength: 5000, wide: true },
   ],
   validate: (v) => {
@@ -78,7 +79,7 @@ export const BASE_POINTS = {
   canCreate: (role) => atLeast(role, "supervisor"), canEdit: (role) => atLeast(role, "supervisor"),
   specs: (ctx) => [
     { name: "name", type: "text", required: true, maxLength: 200 },
-    { name: "site_id", type: "select", cast: "int", options: refOptions(ctx, "sites", "name") },
+    { name: "site_id", type: "select", cast: "int", nullable: true, options: refOptions(ctx, "sites", "name") },
     ...POSITION,
     { name: "sigma_latitude_arcsec", type: "number", min: 0, max: 3600, nullable: true },
     { name: "sigma_longitude_s", type: "number", min: 0, max: 3600, nullable: true },

@@ -55,6 +55,12 @@ def test_admin_creates_every_register_record_and_the_api_returns_it(new_context,
     assert got["arc_sigma_max_arcsec"] is None and got["pe_grade"] == 2
     assert got["camera"] == {**camera, "plate_scale_arcsec_per_px": 2.5}
     assert got["arc_pointing_error_max_arcsec"] == 4.5 and got["model"] == "TM50"
+    # "No camera" sends camera: null and the server clears it; the rest stays
+    page.click(f"#list-instruments button.edit[data-id='{ins_id}']")
+    fill(page, "instruments", {"no_camera": True})
+    assert submit(page, "instruments") == ins_id
+    got = _get(api_client, f"/api/v1/instruments/{ins_id}")
+    assert got["camera"] is None and got["pe_grade"] == 2 and got["model"] == "TM50"
 
     go(page, "sites")
     site = {"name": f"Sheshan {tag}", "latitude_deg": 31.0962, "longitude_deg": 121.1869, "height_m": 99.5,
@@ -74,6 +80,12 @@ def test_admin_creates_every_register_record_and_the_api_returns_it(new_context,
     assert got["coordinates"] == "geodetic"
     assert page.locator(f"#list-base_points tr[data-id='{bp_id}'] td[data-field='site_id']").inner_text() \
         == f"{site['name']} (#{site_id})"
+    # the site select emptied sends site_id: null: the base point belongs to no site
+    page.click(f"#list-base_points button.edit[data-id='{bp_id}']")
+    fill(page, "base_points", {"site_id": ""})
+    assert submit(page, "base_points") == bp_id
+    got = _get(api_client, f"/api/v1/base-points/{bp_id}")
+    assert got["site_id"] is None and got["name"] == bp["name"] and got["deflection_xi_arcsec"] == 3.1
 
     go(page, "campaigns")
     campaign = {"name": f"Winter {tag}", "observer_id": observer_id, "instrument_id": ins_id,

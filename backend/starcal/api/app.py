@@ -39,6 +39,7 @@ from .strict_json import harden_router
 ROUTERS = (
     "health", "auth", "sessions", "reductions", "catalogs", "instruments", "sites", "eop",
     "campaigns", "audit", "pointing", "pointing_models", "methods",
+    "rule_sets",
     "planner",
     "history", "review", "exports", "tpoint_export",
 )

@@ -41,6 +41,7 @@ from .registers import (  # noqa: F401
     InstrumentLimits,
     InstrumentOut,
     InstrumentPatch,
+    RuleSetOut,
     SiteCreate,
     SiteOut,
     SitePatch,

@@ -52,6 +52,15 @@ class InstrumentLimits(Strict):
         raise pydantic_error("checker.unknown_rule_set", name=v, known=", ".join(names))
 
 
+class RuleSetOut(Out):
+    """A shipped rule set (starcal.standards): one standard at one grade."""
+
+    name: str = Field(description="The standard, e.g. GB/T 17943-2000: an instrument's pe_rule_set")
+    edition: str
+    grade: int = Field(description="The grade: an instrument's pe_grade")
+    title: str
+
+
 class InstrumentIn(InstrumentLimits):
     kind: InstrumentKind
     serial: str = Field(min_length=1, max_length=100)

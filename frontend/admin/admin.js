@@ -30,11 +30,12 @@ function current() {
   return SECTIONS.find(([k]) => k === want) || SECTIONS[0];
 }
 
-/** The registers the forms pick from (users for observers and key owners, sites, ...). */
+/** The registers the forms pick from (users for observers and key owners, sites, the rule sets, ...). */
 async function loadLists(ctx) {
-  const [users, instruments, sites, basePoints] = await Promise.all([
-    api("/api/v1/users"), api("/api/v1/instruments"), api("/api/v1/sites"), api("/api/v1/base-points")]);
-  ctx.lists = { users, instruments, sites, base_points: basePoints };
+  const [users, instruments, sites, basePoints, ruleSets] = await Promise.all([
+    api("/api/v1/users"), api("/api/v1/instruments"), api("/api/v1/sites"), api("/api/v1/base-points"),
+    api("/api/v1/rule-sets")]);
+  ctx.lists = { users, instruments, sites, base_points: basePoints, rule_sets: ruleSets };
 }
 
 async function show(nav, section, ctx) {

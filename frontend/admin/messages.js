@@ -162,7 +162,7 @@ export const ADMIN_MESSAGES = {
     "admin.s.sign_in": "sign in again",
     "admin.s.other": "{message}",
 
-    "admin.hint.rule_set": "e.g. GB/T 17943-2000 (the server lists the known ones if it does not know this one)",
+    "admin.hint.rule_set": "The rule sets the server ships; pick the grade below",
     "admin.users.password_hint": "At least 8 characters. Setting a new password ends the user's sessions on every device.",
     "admin.users.reset": "Reset password",
     "admin.keys.intro": "A station key lets a station (or a script) call the API as an account without a password. Give it the narrowest scope that works.",
@@ -353,7 +353,7 @@ export const ADMIN_MESSAGES = {
     "admin.s.sign_in": "请重新登录",
     "admin.s.other": "（服务器原文）{message}",
 
-    "admin.hint.rule_set": "例如 GB/T 17943-2000（若服务器不认识此规范，会列出已知规范）",
+    "admin.hint.rule_set": "服务器提供的规范；等级在下方选择",
     "admin.users.password_hint": "至少 8 个字符。设置新密码后，该用户在所有设备上的登录都会失效。",
     "admin.users.reset": "重置密码",
     "admin.keys.intro": "测站密钥让测站（或脚本）无需密码即可以某账户身份调用接口。请授予够用的最小权限范围。",

@@ -11,6 +11,10 @@ export const atLeast = (role, want) => (RANK[role] ?? -1) >= RANK[want];
 
 const enumOptions = (kind, values) => () => values.map((v) => [v, enumText(kind, v)]);
 const refOptions = (ctx, list, label) => () => ((ctx.lists || {})[list] || []).map((r) => [r.id, `${r[label]} (#${r.id})`]);
+/** The standards of GET /api/v1/rule-sets, each once, and the grades they have. */
+const ruleSetOptions = (ctx) => () => [...new Set(((ctx.lists || {}).rule_sets || []).map((r) => r.name))].map((n) => [n, n]);
+const gradeOptions = (ctx) => () => [...new Set(((ctx.lists || {}).rule_sets || []).map((r) => r.grade))]
+  .sort((a, b) => a - b).map((g) => [g, String(g)]);
 const arcsec = (name) => ({ name, type: "number", gt: 0, max: 3600, nullable: true });
 const TEXT = (name, maxLength, extra = {}) => ({ name, type: "text", maxLength, ...extra });
 
@@ -34,14 +38,14 @@ export const INSTRUMENTS = {
     { name: "camera", render: (r) => (r.camera ? `${r.camera.rotation_deg}° · ${r.camera.plate_scale_arcsec_per_px ?? "—"}″/px` : t("admin.not_set")) },
     "arc_pointing_error_max_arcsec", "pe_rule_set", "pe_grade"],
   canCreate: (role) => atLeast(role, "supervisor"), canEdit: (role) => atLeast(role, "supervisor"),
-  specs: () => [
+  specs: (ctx) => [
     { name: "kind", type: "select", required: true, options: enumOptions("kind", KINDS), default: "theodolite" },
     { name: "serial", type: "text", required: true, maxLength: 100, only: "create" },
     TEXT("model", 200), TEXT("owner", 200),
     arcsec("arc_pointing_error_max_arcsec"), arcsec("arc_sigma_max_arcsec"),
     arcsec("ta_daz_cos_el_rms_max_arcsec"), arcsec("ta_del_rms_max_arcsec"),
-    { name: "pe_rule_set", type: "text", maxLength: 100, nullable: true, hint: "admin.hint.rule_set" },
-    { name: "pe_grade", type: "select", cast: "int", nullable: true, options: () => [[1, "1"], [2, "2"]] },
+    { name: "pe_rule_set", type: "select", nullable: true, options: ruleSetOptions(ctx), hint: "admin.hint.rule_set" },
+    { name: "pe_grade", type: "select", cast: "int", nullable: true, options: gradeOptions(ctx) },
     { name: "camera.rotation_deg", type: "number", min: -360, max: 360 },
     { name: "camera.plate_scale_arcsec_per_px", type: "number", gt: 0, max: 3600 },
     { name: "camera.field_of_view_x_arcsec", type: "number", gt: 0, max: 648000 },

@@ -162,18 +162,20 @@ def test_a_bad_input_is_caught_in_the_browser_and_the_servers_field_message_show
     assert "服务器拒绝了此请求" in page.inner_text("#err-sites")
     page.screenshot(path=str(test_output / "admin-error-zh-CN.png"), full_page=True)
 
-    # a rule the browser does not know (the rule set's name): the server's validation message,
-    # naming its field, in Chinese
+    # the rule set is picked from GET /api/v1/rule-sets (no free text); a rule the browser does
+    # not know (a serial taken): the server's message, naming its field, in Chinese
+    r = api_client.post("/api/v1/instruments", json={"kind": "theodolite", "serial": f"X-{tag}"})
+    assert r.status_code == 201, r.text
     go(page, "instruments")
     page.click("#new-instruments")
-    fill(page, "instruments", {"serial": f"X-{tag}", "pe_rule_set": "ISO 9999"})
+    names = sorted({s["name"] for s in _get(api_client, "/api/v1/rule-sets")})
+    assert page.eval_on_selector_all("#f-instruments-pe_rule_set option", "os => os.map(o => o.value)") \
+        == ["", *names]
+    fill(page, "instruments", {"serial": f"X-{tag}", "pe_rule_set": names[0]})
     page.click("#save-instruments")
     page.wait_for_selector("#form-instruments[data-state='refused']")
-    msg = page.inner_text("#f-instruments-pe_rule_set-err")
-    assert msg.startswith("等高法：规范：未知规范 'ISO 9999'；可选：GB/T 17943-2000"), msg
-    r = api_client.post("/api/v1/instruments", json={"kind": "theodolite", "serial": f"X-{tag}",
-                                                      "pe_rule_set": "ISO 9999"})
-    assert r.status_code == 422 and r.json()["detail"][0]["field"] == "pe_rule_set"  # the same answer
+    msg = page.inner_text("#f-instruments-serial-err")
+    assert msg == f"出厂编号：出厂编号为 'X-{tag}' 的仪器已存在", msg
 
     # the zh-CN pages show no raw enum value and miss no text
     go(page, "users")

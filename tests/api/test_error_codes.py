@@ -2,9 +2,9 @@
 
 The catalog (starcal.messages) is the one source: every raise site names a code of it (checked
 on the source here, and on every error answer the suite receives by tests/api/conftest.py),
-the frontend catalog (frontend/servermessages.js) has an English and a 简体中文 template of
-every code with the same params, renders the English exactly as the server does, and
-docs/api.md lists the codes.
+the frontend catalog (frontend/servermessages.js) has a 简体中文 template of every code with the
+same params (the English is the answer's own ``message``: messages.py is its one copy), its
+renderer formats every template exactly as the server does, and docs/api.md lists the codes.
 """
 
 from __future__ import annotations
@@ -176,11 +176,11 @@ def _js(script: str, data: object) -> object:
     return json.loads(proc.stdout)
 
 
-def test_frontend_catalog_has_every_code_in_english_and_chinese_with_the_same_params():
+def test_frontend_catalog_has_every_code_in_chinese_with_the_same_params():
     tables = _js("console.log(JSON.stringify(m.SERVER_MESSAGES));", None)
     assert isinstance(tables, dict)
-    en, zh = tables["en"], tables["zh-CN"]
-    assert en == MESSAGES, "frontend/servermessages.js's English differs from backend/starcal/messages.py"
+    assert set(tables) == {"zh-CN"}, "the English templates live in backend/starcal/messages.py only"
+    zh = tables["zh-CN"]
     assert set(zh) == set(MESSAGES), (sorted(set(MESSAGES) - set(zh)), sorted(set(zh) - set(MESSAGES)))
     for code, template in zh.items():
         assert set(fields_of(template)) == set(fields_of(MESSAGES[code])), code
@@ -203,7 +203,10 @@ def _sample(code: str) -> dict:
     return out
 
 
-def test_frontend_renders_english_exactly_as_the_server():
+def test_frontend_renderer_formats_every_template_exactly_as_the_server():
+    """The JS renderer given the server's English templates gives the server's English text for
+    every code (repr quotes, :g, :.Nf, :,.Nf, nested and listed messages): the same renderer
+    fills the zh-CN templates."""
     cases = [{"code": c, "params": _sample(c)} for c in sorted(MESSAGES)]
     nested = {"code": "catalog.star", "params": {"hip": 11767, "problem": {
         "code": "catalog.parallax", "params": {"parallax": 2000.5, "low": 0, "high": 1000}}}}
@@ -211,7 +214,9 @@ def test_frontend_renders_english_exactly_as_the_server():
         {"code": "tpoint_file.raw_azimuth", "params": {"value": 999.5}},
         {"code": "tpoint_file.observed_elevation", "params": {"value": -91}}]}}
     cases += [nested, listed]
-    got = _js("console.log(JSON.stringify(input.map((c) => m.render(c.code, c.params, 'en'))));", cases)
+    got = _js("m.SERVER_MESSAGES.en = input.en;"
+              "console.log(JSON.stringify(input.cases.map((c) => m.render(c.code, c.params, 'en'))));",
+              {"en": MESSAGES, "cases": cases})
     assert isinstance(got, list)
     for case, text in zip(cases, got, strict=True):
         assert text == render(case["code"], case["params"]), case

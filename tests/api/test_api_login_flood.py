@@ -79,5 +79,8 @@ def test_too_many_waiting_sign_ins_are_refused(api, monkeypatch):
         release.set()
         return third, await asyncio.gather(*tasks)
 
-    third, first_two = asyncio.run(main())
+    # on a thread of its own, as the server's loop would be: a loop another test of this worker
+    # left running on the main thread (seen once in CI, source not found) cannot interfere
+    with ThreadPoolExecutor(1) as own_loop:
+        third, first_two = own_loop.submit(asyncio.run, main()).result(timeout=120)
     assert third == 429 and first_two == [401, 401]

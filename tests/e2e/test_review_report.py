@@ -4,9 +4,21 @@ text back: instrument, observer, site, method, the numbers, the rule checks and 
 
 from __future__ import annotations
 
+import re
+from pathlib import Path
+
 import pytest
 from e2e_support import pdf_text
 from review_seed import seeded_once, sign_in
+
+ENUMS_JS = Path(__file__).resolve().parents[2] / "frontend" / "enums.js"
+
+
+def rule_words(rule_id: str) -> str:
+    """The English words frontend/enums.js gives a rule id (the report shows words, not ids)."""
+    m = re.search(rf"^\s*{re.escape(rule_id)}: \[\"([^\"]+)\"", ENUMS_JS.read_text("utf-8"), re.M)
+    assert m, f"no words for rule {rule_id!r} in frontend/enums.js"
+    return m.group(1)
 
 
 @pytest.fixture
@@ -39,8 +51,9 @@ def test_session_report_prints_with_the_numbers(new_context, seeded, api_client,
                    "approved — checked", "Rule checks", "Approved record",
                    api_client.get(f"/api/v1/sessions/{sid}").json()["approved_report_sha256"][:16]):
         assert needle in text, f"{needle!r} not in the printed report"
+    flat = " ".join(text.split())
     for check in report["checks"][:5]:
-        assert check["rule"] in text
+        assert rule_words(check["rule"]) in flat and check["rule"] not in text
     prov = report["provenance"]
     eop_source = prov.get("eop", {}).get("source") or ""
     assert eop_source.split()[0] in text

@@ -4,7 +4,8 @@ Every refusal the server answers (and every problem the CLI prints) names a code
 :data:`MESSAGES`; its ``params`` fill the template's fields (:py:meth:`str.format` syntax:
 ``{name}``, ``{name!r}``, ``{name:g}``, ``{name:.1f}``). Clients translate by code
 (``frontend/servermessages.js`` holds the 简体中文 template of every code; the English is the
-answer's own ``message``, so this module is its one copy) and fall back to the English text. docs/api.md ("Error codes") lists them all.
+answer's own ``message``, so this module is its one copy) and fall back to the English text.
+docs/api.md ("Error codes") lists them all.
 """
 
 from __future__ import annotations

@@ -29,6 +29,7 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "tests"))
 
 from generators.mixed_documents import mixed_documents  # noqa: E402
+from serving import wait_until_up
 from starcal.reductions import reduce_document  # noqa: E402
 
 ADMIN_PASSWORD = "bench-admin-password-1"
@@ -93,17 +94,7 @@ def through_server(docs: list[dict], serial: list[str], threads: int, rounds: in
                                 env=env, stdout=log, stderr=subprocess.STDOUT)
         url = f"http://127.0.0.1:{port}"
         try:
-            deadline = time.monotonic() + 120
-            while True:
-                try:
-                    if httpx.get(f"{url}/api/v1/health", timeout=2).status_code == 200:
-                        break
-                except httpx.HTTPError:
-                    pass
-                if proc.poll() is not None or time.monotonic() > deadline:
-                    raise SystemExit("starcal serve did not start:\n"
-                                     + (Path(data_dir) / "server.log").read_text()[-3000:])
-                time.sleep(0.25)
+            wait_until_up(proc, url, lambda: (Path(data_dir) / "server.log").read_text()[-3000:])
             token = httpx.post(f"{url}/api/v1/auth/token",
                                data={"username": "admin", "password": ADMIN_PASSWORD}).json()["access_token"]
             local = threading.local()

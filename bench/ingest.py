@@ -33,6 +33,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import httpx
+from serving import wait_until_up
 from starcal.db.scratch import postgres_problem, scratch_database
 
 ADMIN_PASSWORD = "bench-admin-password"
@@ -62,18 +63,8 @@ def start_server(url: str, data_dir: Path, workers: int = 1) -> tuple[subprocess
     proc = subprocess.Popen([sys.executable, "-c", code], env=env, stdout=subprocess.DEVNULL,
                             stderr=subprocess.PIPE, text=True)
     base = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        if proc.poll() is not None:
-            raise RuntimeError(f"starcal serve exited: {proc.stderr.read() if proc.stderr else ''}")
-        try:
-            if httpx.get(f"{base}/api/v1/health", timeout=1).status_code == 200:
-                return proc, base
-        except httpx.HTTPError:
-            pass
-        time.sleep(0.2)
-    proc.kill()
-    raise RuntimeError("starcal serve did not answer within 120 s")
+    wait_until_up(proc, base, lambda: proc.stderr.read() if proc.stderr and proc.poll() is not None else "")
+    return proc, base
 
 
 def sighting(tag: str, i: int) -> dict:

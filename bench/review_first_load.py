@@ -31,6 +31,7 @@ import time
 from pathlib import Path
 
 import httpx
+from serving import wait_until_up
 
 REPO = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(REPO / "tests"))
@@ -63,18 +64,8 @@ def start_server(data_dir: Path) -> tuple[subprocess.Popen, str]:
     proc = subprocess.Popen([sys.executable, "-m", "starcal.cli", "serve", "--port", str(port)],
                             env=env, stdout=log, stderr=subprocess.STDOUT)
     url = f"http://127.0.0.1:{port}"
-    deadline = time.monotonic() + 120
-    while time.monotonic() < deadline:
-        if proc.poll() is not None:
-            raise SystemExit(f"starcal serve exited: {(data_dir / 'server.log').read_text()[-3000:]}")
-        try:
-            if httpx.get(f"{url}/api/v1/health", timeout=2).status_code == 200:
-                return proc, url
-        except httpx.HTTPError:
-            pass
-        time.sleep(0.25)
-    proc.kill()
-    raise SystemExit("starcal serve did not start within 120 s")
+    wait_until_up(proc, url, lambda: (data_dir / "server.log").read_text()[-3000:])
+    return proc, url
 
 
 def seed(url: str) -> tuple[str, int]:

@@ -67,6 +67,13 @@ def start_server(url: str, data_dir: Path, workers: int = 1) -> tuple[subprocess
     return proc, base
 
 
+def admin_headers(base: str) -> dict:
+    """The bootstrap admin's bearer header for ``base``."""
+    token = httpx.post(f"{base}/api/v1/auth/token",
+                       data={"username": "admin", "password": ADMIN_PASSWORD}).json()["access_token"]
+    return {"Authorization": f"Bearer {token}"}
+
+
 def sighting(tag: str, i: int) -> dict:
     return {"target": ("Polaris", "Vega", "Arcturus", "Capella")[i % 4],
             "utc": f"2024-05-01T{20 + i // 36000 % 4:02d}:{i // 600 % 60:02d}:{i // 10 % 60:02d}"
@@ -119,9 +126,7 @@ def run_engine(kind: str, n: int, batch: int, clients: int, per_client: int, rat
     with tempfile.TemporaryDirectory() as tmp, scratch_database(kind, Path(tmp)) as url:
         proc, base = start_server(url, Path(tmp) / "data", workers)
         try:
-            token = httpx.post(f"{base}/api/v1/auth/token",
-                               data={"username": "admin", "password": ADMIN_PASSWORD}).json()["access_token"]
-            headers = {"Authorization": f"Bearer {token}"}
+            headers = admin_headers(base)
             with httpx.Client(headers=headers, timeout=60) as http:
                 # warm-up (imports, pools, catalog) outside the timings
                 warm = new_session(http, base, "warm-up")
@@ -222,9 +227,7 @@ def run_frames(kind: str, n: int, batch: int) -> dict:
         url = with_application_name(scratch_url, app_name)
         proc, base = start_server(url, Path(tmp) / "data")
         try:
-            token = httpx.post(f"{base}/api/v1/auth/token",
-                               data={"username": "admin", "password": ADMIN_PASSWORD}).json()["access_token"]
-            headers = {"Authorization": f"Bearer {token}"}
+            headers = admin_headers(base)
             with httpx.Client(headers=headers, timeout=300) as http:
                 warm = new_session(http, base, "warm-up")
                 http.post(f"{base}/api/v1/sessions/{warm}/sightings",

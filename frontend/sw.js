@@ -12,7 +12,7 @@
 
 const CACHE = "starcal-field-v5";
 const SHELL = [
-  "/", "/index.html", "/i18n.js", "/enums.js", "/servermessages.js", "/night.js", "/css/field.css", "/manifest.webmanifest", "/icon.svg",
+  "/", "/index.html", "/i18n.js", "/enums.js", "/servermessages.js", "/night-mode.js", "/css/field.css", "/manifest.webmanifest", "/icon.svg",
   "/js/app.js", "/js/api.js", "/js/angles.js", "/js/clock.js", "/js/outbox.js", "/js/sync.js",
   "/js/state.js", "/js/ui.js", "/js/plan.js", "/js/observe.js", "/js/sessions.js", "/js/arcmath.js",
   "/js/loop_messages.js", "/js/submit.js", "/js/sessionlist.js",

@@ -64,7 +64,7 @@ async function measureClock() {
 
 function setNight(on) {
   document.body.classList.toggle("night", on);
-  document.documentElement.classList.toggle("night", on); // the page-wide red filter (night.js)
+  document.documentElement.classList.toggle("night", on); // the page-wide red filter (night-mode.js)
   $("#night").setAttribute("aria-pressed", String(on));
   localStorage.setItem("starcal.night", on ? "1" : "0");
 }

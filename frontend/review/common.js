@@ -46,7 +46,7 @@ export function languageSwitch() {
   return sel;
 }
 
-const NIGHT_KEY = "starcal.night"; // the field app's key (frontend/night.js reads it before the first paint)
+const NIGHT_KEY = "starcal.night"; // the field app's key (frontend/night-mode.js reads it before the first paint)
 
 /** The review pages' own night switch: the whole page through the red night filter, kept where
  *  the field app keeps its choice, so both apps stay dark (or light) together. */

@@ -67,6 +67,19 @@ const WORDS = {
     sightings: ["sightings", "次观测"], stars: ["stars", "颗星"], groups: ["groups", "组"], fraction: ["fraction", "比例"],
   },
   phase: { pre: ["before", "检校前"], post: ["after", "检校后"] },
+  // request values the server may list as allowed (servermessages.js, choice.one_of)
+  instrument_kind: {
+    phototheodolite: ["phototheodolite", "光电经纬仪"], total_station: ["total station", "全站仪"],
+    theodolite: ["theodolite", "经纬仪"], telescope: ["telescope", "望远镜"], other: ["other", "其他"],
+  },
+  scope: { ingest: ["ingest", "录入"], read: ["read", "只读"], account: ["account", "账户的全部权限"] },
+  coordinates: { astronomical: ["astronomical", "天文坐标"], geodetic: ["geodetic", "大地坐标"] },
+  decision: { approve: ["approve", "批准"], return: ["return", "退回"] },
+  convention: {
+    south0_east90: ["south = 0°, east = 90°", "南为 0°、东为 90°"],
+    south0_west90: ["south = 0°, west = 90°", "南为 0°、西为 90°"],
+    north0_east90: ["north = 0°, east = 90°", "北为 0°、东为 90°"],
+  },
   // rule ids of the rule sets (backend/starcal/standards/rulesets/*.json) and the pointing
   // spec's failed limits (services/history.py spec_failed)
   rule: {
@@ -114,6 +127,25 @@ export function label(kind, value) {
   if (value === null || value === undefined || value === "") return "";
   const known = WORDS[kind]?.[String(value)];
   return known ? t(`enum.${kind}.${value}`) : String(value);
+}
+
+/** Kinds whose values a request sends, in the order :func:`choiceWord` looks a value up. */
+const CHOICE_KINDS = ["method", "status", "role", "mode", "pairing", "face", "phase", "instrument_kind", "scope",
+  "coordinates", "decision", "convention"];
+
+/**
+ * The word in ``lang`` for a value the server lists as allowed (any request enum), undefined
+ * for a value of none (a term name, a format id: shown as sent).
+ * @param {unknown} value @param {string} lang @returns {string|undefined}
+ */
+export function choiceWord(value, lang) {
+  if (typeof value !== "string") return undefined;
+  const i = lang === "zh-CN" ? 1 : 0;
+  for (const kind of CHOICE_KINDS) {
+    const words = WORDS[kind]?.[value];
+    if (words) return words[i];
+  }
+  return undefined;
 }
 
 /** A comma-separated list of rule ids ("groups_min, nights_min") in words. */

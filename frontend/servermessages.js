@@ -7,6 +7,7 @@
 // (a test checks codes and params against messages.py) and renders them; a code it does not know
 // (a newer server) shows the server's English text, marked as the server's wording. Used by the field app (js/api.js), the review pages
 // (review/common.js, review/downloads.js) and the admin pages (admin/servererrors.js).
+import { choiceWord } from "./enums.js";
 import { getLanguage } from "./i18n.js";
 
 export const SERVER_MESSAGES = {
@@ -49,7 +50,7 @@ export const SERVER_MESSAGES = {
     "auth.throttled": "登录失败次数过多：请等待 {seconds} 秒后再试",
     "auth.token_invalid": "令牌无效、已过期或已登出：请重新登录",
     "auth.wrong_password": "用户名或密码错误",
-    "backup.failed": "{cmd} 失败：{strip}",
+    "backup.failed": "{cmd} 失败。技术细节：「{detail}」",
     "backup.memory": "内存中的 SQLite 数据库无法备份或恢复",
     "backup.no_such_directory": "目录不存在：{parent}",
     "backup.no_such_file": "文件不存在：{source}",
@@ -59,7 +60,7 @@ export const SERVER_MESSAGES = {
     "backup.target_exists": "{target} 已存在：请换一个文件名（备份从不覆盖）",
     "backup.tool_missing": "未安装 {cmd}：请安装 PostgreSQL 客户端工具（例如 apt-get install postgresql-client）",
     "body.empty": "请求体为空：请发送 JSON 文档",
-    "body.json_syntax": "不是有效的 JSON：{msg}（第 {lineno} 行第 {colno} 列）",
+    "body.json_syntax": "不是有效的 JSON：第 {lineno} 行第 {colno} 列，{problem}",
     "body.non_finite_literal": "{args} 不是有效的 JSON：读数须为有限数值",
     "body.not_utf8": "请求体不是 UTF-8 文本",
     "body.too_deep": "JSON 嵌套过深",
@@ -76,7 +77,7 @@ export const SERVER_MESSAGES = {
     "catalog.not_number": "不是数值：{text_value!r}",
     "catalog.os_bsc_empty": "文件中没有 OS-BSC 记录",
     "catalog.os_bsc_place_range": "赤经或赤纬超出范围",
-    "catalog.os_bsc_record": "不是 OS-BSC 记录：{exc}",
+    "catalog.os_bsc_record": "不是 OS-BSC 记录：第 {first}-{last} 列（{column}）为 {text!r}，不是数值",
     "catalog.parallax": "视差 {parallax:g} mas 超出 {low:g} … {high:g} mas",
     "catalog.proper_motion": "自行 {pm:.0f} mas/yr 超过 {max_pm:.0f} mas/yr（11\"/yr）：自行单位为 mas/yr",
     "catalog.ra_range": "须在 [0, 360) 之内",
@@ -85,16 +86,17 @@ export const SERVER_MESSAGES = {
     "checker.grade": "等级须为 1 或 2，而不是 {grade!r}",
     "checker.no_such_grade": "规范 {name!r} 没有等级 {grade!r}；它有等级 {grades}",
     "checker.unknown_rule_set": "未知规范 {name!r}；可选：{known}",
-    "choice.one_of": "取值应为 {expected}",
-    "client.error": "{error}",
-    "client.refused": "{message}（HTTP {status}）",
+    "choice.one_of": "取值应为{expected}",
+    "client.error": "客户端出错。技术细节：「{detail}」",
+    "client.refused": "{problem}（HTTP {status}）",
+    "client.refused_text": "服务器拒绝了请求（HTTP {status}）。技术细节：「{detail}」",
     "config.log_format": "{log_format!r}：请用以下之一：{formats}",
     "config.log_level": "{level!r}：请用以下之一：{levels}",
-    "context.reduction_failed": "无法用此输入完成归算（{name}：{exc}）",
+    "context.reduction_failed": "无法用此输入完成归算。技术细节：「{name}: {detail}」",
     "db.conflict": "与已存记录冲突（名称、出厂编号或 client_id 已被使用，或引用了不存在的记录）",
     "db.not_storable": "有值无法存储：请检查数值与文本是否超出范围或含不可打印字符",
     "db.out_of_range": "有值超出数据库可存储的范围（数值过大，或文本无法保存）",
-    "db.overflow": "数值过大，无法查找或存储（{error}）",
+    "db.overflow": "数值过大，无法查找或存储。技术细节：「{detail}」",
     "db.unavailable": "数据库繁忙或不可用；请稍后重试",
     "deflection.both_components": "请给出垂线偏差的两个分量（ξ 北向、η 东向，角秒）以将大地坐标换算为天文坐标；天文坐标则两者都不填",
     "document.finite_number": "须为有限数值（NaN 和 Infinity 不是读数）",
@@ -106,7 +108,7 @@ export const SERVER_MESSAGES = {
     "eop.no_rows": "{path} 中没有地球定向参数行",
     "eop.no_such_file": "文件不存在：{path}",
     "eop.no_upload": "没有 EOP 上传 {upload_id}：`GET /api/v1/eop` 可列出全部",
-    "eop.not_finals": "{path} 不是 IERS finals2000A / Bulletin A 文件（{exc}）。请从 IERS 下载 finals2000A.all、finals2000A.data 或 finals2000A.daily 后重试。",
+    "eop.not_finals": "{path} 不是 IERS finals2000A / Bulletin A 文件。请从 IERS 下载 finals2000A.all、finals2000A.data 或 finals2000A.daily 后重试。技术细节：「{detail}」",
     "eop.not_text_file": "{file} 不是文本文件（UTF-8）",
     "eop.plain_file_name": "请给出普通文件名，例如 finals2000A.data（字母、数字、'.'、'_'、'-'；不含路径，不以 '.' 开头）",
     "eop_checks.bulletin_b_range": "第 {line_no} 行：{name} = {v} {unit}：其绝对值须小于 {limit:g} {unit}；该文件未被采用",
@@ -132,9 +134,19 @@ export const SERVER_MESSAGES = {
     "exports.no_reduction": "测段 {session_id} 尚无已保存的归算结果：请先归算",
     "faces.face_right_azimuth_off": "盘右方位与其盘左配对在去掉 180° 后相差 {wrap_pi:.1f}°：请按度盘上的读数给出盘右方位（约为盘左 + 180°）",
     "history.no_session": "没有测段 {session_id}",
-    "http.error": "请求失败：{detail}",
+    "http.error": "请求失败（HTTP {status}）。技术细节：「{detail}」",
     "http.method_not_allowed": "不允许此请求方法",
     "http.not_found": "未找到",
+    "json.control_character": "文本中有控制字符（制表符或换行）：请写作 \\t 或 \\n",
+    "json.expecting_colon": "键之后应为 ':'",
+    "json.expecting_comma": "两项之间应为 ','",
+    "json.expecting_property_name": "此处应为双引号中的键名",
+    "json.expecting_value": "此处应为一个值（数值、双引号中的文本、true、false、null、列表或对象）",
+    "json.extra_data": "JSON 文档结束后还有多余的内容",
+    "json.invalid_escape": "文本中有无效的反斜杠转义",
+    "json.syntax": "语法错误",
+    "json.trailing_comma": "右括号前多了一个逗号",
+    "json.unterminated_string": "文本缺少结尾的双引号",
     "length.list_max": "列表至多 {max_length} 项，实际 {actual_length} 项",
     "length.list_min": "列表至少 {min_length} 项，实际 {actual_length} 项",
     "length.text_max": "文本至多 {max_length} 个字符",
@@ -145,6 +157,8 @@ export const SERVER_MESSAGES = {
     "lifecycle.reduction_outdated": "归算版本 {version} 未使用测段当前的观测（此后剔除有变动）",
     "low_elevation.below_minimum": "{el_deg:g}° 低于最低高度角 {min_elevation_deg:g}°：此处大气折射的不确定度为 {u:.1f}\"（{uncertainty}）；请观测更高的星、剔除该读数，或设置 options.min_elevation_deg 覆盖",
     "low_elevation.degrees": "须为 0 到 90 之间的度数",
+    "low_elevation.uncertainty_raytrace": "温度递减率偏差 1 K/km 时的变化",
+    "low_elevation.uncertainty_two_term": "各读数高度角和气象条件下光线追踪与两项公式之差",
     "low_elevation.unknown_model": "未知模型 {name!r}：请用 {models}",
     "miss_distance.beyond_field": "{v:g}″ 超出视场（±{value:g}″，camera.field_of_view_{axis}_arcsec {fov:g}″）：不是本相机的像；请检查偏移量的单位，或剔除该帧",
     "miss_distance.needs_camera": "sightings[{first}] 等另外 {value} 条观测带有脱靶量：请给出仪器的 camera 块（camera.rotation_deg，像素单位时还需 camera.plate_scale_arcsec_per_px）",
@@ -161,13 +175,14 @@ export const SERVER_MESSAGES = {
     "personal_equation.no_epoch": "报告中没有 epoch_utc：请给出 starcal 生成的等高法报告",
     "personal_equation.no_personal_equation": "报告中没有 personal_equation_s：请在设置 known_longitude_deg 后归算基准点观测",
     "personal_equation.not_equal_altitude": "不是等高法报告（method 须为 'equal_altitude'）",
-    "personal_equation.not_json": "{path} 不是 JSON：{exc}",
+    "personal_equation.not_json": "{path} 不是 JSON：第 {lineno} 行第 {colno} 列，{problem}",
+    "personal_equation.not_utf8": "{path} 不是 UTF-8 文本",
     "personal_equation.post_before_pre": "POST（{epoch_utc}）早于 PRE（{epoch_utc_2}）：请先给出测前检定",
     "planning.height": "须在 [-500, 9000] 米之内",
     "planning.latitude": "须为 [-90, 90] 度之内的数",
     "planning.longitude": "须为 [-180, 360] 度之内的数",
     "pointing.fit_or_terms": "请只给出 fit（拟合报告：保留其 {key}）或 terms 之一，不能同时给出",
-    "pointing.json_syntax": "不是有效的 JSON：{msg}（第 {lineno} 行）",
+    "pointing.json_syntax": "不是有效的 JSON：第 {lineno} 行第 {colno} 列，{problem}",
     "pointing.lengths_differ": "{n_azimuth_deg} 个方位但 {n_elevation_deg} 个高度角：每个读数各给一个",
     "pointing.model_or_id": "请只给出 model（{{项: 角秒}}）或 pointing_model_id（已存模型）之一",
     "pointing.n_points": "须为拟合的点数（正整数）",
@@ -177,12 +192,12 @@ export const SERVER_MESSAGES = {
     "pointing.sigma": "须为有限的非负角秒数",
     "pointing.terms_or_fit": "请给出 terms（{{项: 角秒}}）或 fit（POST /api/v1/pointing/fit 的报告）",
     "pointing.zenith": "模型在此高度角发散（天顶附近的 tan E、sec E）：请改正 89.9° 以下的读数",
-    "pointing_export.database": "无法读取数据库（{name}）：STARCAL_DATABASE_URL 是否为已迁移的 StarCal 数据库（starcal serve --migrate-only）？",
+    "pointing_export.database": "无法读取数据库：STARCAL_DATABASE_URL 是否为已迁移的 StarCal 数据库（starcal serve --migrate-only）？技术细节：「{detail}」",
     "pointing_export.no_key": "请把 STARCAL_API_KEY 设为测站密钥以从 --server 读取",
     "pointing_export.no_session": "数据库中没有测段 {session_id}",
     "pointing_export.server_url": "{server!r}：请给出服务器网址，例如 http://starcal:8000",
     "pointing_export.session_id": "测段编号从 1 开始",
-    "pointing_export.unreachable": "无法连接服务器：{exc}",
+    "pointing_export.unreachable": "无法连接服务器。技术细节：「{detail}」",
     "pointing_model.clip_sigma": "clip_sigma 须为正数（例如 3）",
     "pointing_model.correlation_limit": "correlation_limit 须在 0 到 1 之间（例如 0.95）",
     "pointing_model.fitted_and_fixed": "{key} 既被拟合又被固定：只能列在一处",
@@ -236,9 +251,9 @@ export const SERVER_MESSAGES = {
     "registers.serial_exists": "出厂编号为 {serial!r} 的仪器已存在",
     "request.duplicate_key": "同一 JSON 对象中键 {key!r} 出现了两次：每个字段只发送一次",
     "request.finite_number": "须为有限数值（不接受 NaN 和 Infinity）",
-    "request.invalid": "输入无效：{error}",
+    "request.invalid": "值无效（校验类型 {type}）。技术细节：「{detail}」",
     "request.invalid_request": "请求无效",
-    "request.json_invalid": "不是有效的 JSON：{error}",
+    "request.json_invalid": "不是有效的 JSON：{problem}",
     "request.long_integer": "数值超过 {max_int_digits} 位：请以普通数值发送读数",
     "request.required": "必填",
     "request.timezone": "请给出时区：UTC 时刻以 'Z' 或 '+00:00' 结尾",
@@ -249,7 +264,7 @@ export const SERVER_MESSAGES = {
     "review.reason_required": "请给出剔除或恢复此读数的理由",
     "scopes.ingest_only": "此测站密钥为录入权限：只能读取计划和星表，并在自己的测段中记录观测（如需其他权限请向审核员申请）",
     "scopes.read_only": "此测站密钥为只读权限：只能读取",
-    "serve.listen": "无法在 {host}:{port} 上监听：{strerror}",
+    "serve.listen": "无法在 {host}:{port} 上监听。技术细节：「{detail}」",
     "serve.migrate_flags": "--migrate-only 与 --no-migrate 互相矛盾",
     "serve.port_in_use": "{host} 上的端口 {port} 已被占用（另一个 starcal serve？）：请停止该程序或换一个 --port",
     "server.internal": "服务器内部错误：服务器已按此 request_id 记录日志；请报告此问题",
@@ -290,6 +305,8 @@ export const SERVER_MESSAGES = {
     "tpoint_file.date": "日期 {date} 不是有效的日历日期（年 月 日）",
     "tpoint_file.dms": "度分秒角度中分和秒须满足 0 ≤ m, s < 60：{body!r}",
     "tpoint_file.empty": "空文件：TPOINT 文件以标题行开头，然后是 ': ALTAZ'、运行参数行，以及每颗星一条记录",
+    "tpoint_file.found_numbers": " {n} 个数",
+    "tpoint_file.found_text": "非数值",
     "tpoint_file.height": "高程 {h:g} 米超出范围（-500..9000）",
     "tpoint_file.humidity": "相对湿度 {rh:g} 须为 0..1 之间的小数",
     "tpoint_file.latitude": "纬度 {latitude} 不是有效纬度（±度 分 秒，|φ| ≤ 90°）",
@@ -305,15 +322,15 @@ export const SERVER_MESSAGES = {
     "tpoint_file.pressure": "气压 {p:g} hPa 超出范围（0..1200）",
     "tpoint_file.raw_azimuth": "原始方位 {value:g}° 超出范围（-360..720）",
     "tpoint_file.raw_elevation": "原始高度角 {value:g}° 不是有效高度角（-90..90）",
-    "tpoint_file.record_numbers": "应为 4 个数（观测方位、观测高度角、原始方位、原始高度角，单位度；或 12 个度分秒），其后可跟恒星时（时 分）；实际为 {what}：{body!r}",
+    "tpoint_file.record_numbers": "应为 4 个数（观测方位、观测高度角、原始方位、原始高度角，单位度；或 12 个度分秒），其后可跟恒星时（时 分）；实际为{found}：{body!r}",
     "tpoint_file.record_values": "{problems}",
     "tpoint_file.run_parameters": "运行参数：{problem}",
     "tpoint_file.temperature": "温度 {t:g} °C 超出范围（-80..60）",
     "tpoint_file.wavelength": "波长 {wl:g} µm 超出范围",
     "type.bool": "须为 true 或 false",
     "type.bool_text": "应为有效的布尔值，无法解析输入",
-    "type.date": "应为 YYYY-MM-DD 格式的有效日期（{error}）",
-    "type.datetime": "应为有效的日期时间（{error}）",
+    "type.date": "应为 YYYY-MM-DD 格式的有效日期，例如 2024-03-01",
+    "type.datetime": "应为 ISO 8601 格式的有效日期时间，例如 2024-03-01T21:15:30Z",
     "type.datetime_type": "应为有效的日期时间",
     "type.integer": "须为整数（不能是文本、true 或 false）",
     "type.integer_fraction": "应为整数，收到的数带有小数部分",
@@ -343,6 +360,7 @@ export const SERVER_TERMS = {
     observer: "观测员", supervisor: "审核员", admin: "管理员",
     excluded: "已剔除", included: "已恢复",
     Polaris: "北极星", "star (other than Polaris)": "北极星以外的恒星",
+    "polar-motion": "极移", "UT1-UTC": "UT1-UTC",
   },
 };
 
@@ -370,12 +388,33 @@ function pyG(x) {
   return String(Number(x.toPrecision(6)));
 }
 
+/** Python's repr() of a plain value (text, number, true/false, null). */
+function pyValue(v) {
+  if (typeof v === "string") return pyRepr(v);
+  if (v === null || v === undefined) return "None";
+  if (typeof v === "boolean") return v ? "True" : "False";
+  return String(v);
+}
+
+/**
+ * A list of allowed values (choice.one_of's ``expected``): in English as pydantic says it
+ * ('a', 'b' or 'c', messages.py renders the same), in zh-CN each value in the words of
+ * enums.js (a value of no enum, e.g. a term name or format id, as sent) joined 、 … 或.
+ */
+function choices(values, lang) {
+  const zh = lang === "zh-CN";
+  const items = values.map((v) => (zh && choiceWord(v, lang)) || pyValue(v));
+  if (items.length < 2) return items.join("");
+  return items.slice(0, -1).join(zh ? "、" : ", ") + (zh ? "或" : " or ") + items[items.length - 1];
+}
+
 /** One field of a template: conversion ("r") and format spec ("g", ".2f", ",.0f") as Python does them. */
 function field(value, conversion, spec, lang) {
   if (isMessage(value)) return render(value.code, value.params || {}, lang);
   if (Array.isArray(value) && value.length && value.every(isMessage)) {
     return value.map((v) => render(v.code, v.params || {}, lang)).join(lang === "zh-CN" ? "；" : "; ");
   }
+  if (Array.isArray(value)) return choices(value, lang);
   if (conversion === "r") return typeof value === "string" ? pyRepr(value) : String(value);
   if (spec && typeof value === "number") {
     if (spec === "g") return pyG(value);

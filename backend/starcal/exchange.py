@@ -8,10 +8,10 @@ Validation errors name the field as a dotted path (``sightings[3].elevation_deg`
 
 from __future__ import annotations
 
+import ast
 import json
 import math
 import re
-from collections.abc import Mapping
 from datetime import UTC, date, datetime
 from typing import TYPE_CHECKING, Annotated, Any, Final, Literal
 
@@ -237,7 +237,8 @@ REQUEST_CODES = {
 DOCUMENT_CODES = {**REQUEST_CODES, "extra_forbidden": "document.unknown_field",
                   "finite_number": "document.finite_number"}
 
-#: pydantic error types kept in pydantic's words, with the ctx values that fill them
+#: pydantic error types → (code, the ``ctx`` values that are its params); the English text is
+#: pydantic's own wording, rebuilt from the params, so a client says it in its language
 PYDANTIC_CODES = {
     "greater_than": ("range.gt", ("gt",)), "greater_than_equal": ("range.ge", ("ge",)),
     "less_than": ("range.lt", ("lt",)), "less_than_equal": ("range.le", ("le",)),
@@ -246,21 +247,39 @@ PYDANTIC_CODES = {
     "too_short": ("length.list_min", ("min_length", "actual_length")),
     "too_long": ("length.list_max", ("max_length", "actual_length")),
     "string_pattern_mismatch": ("text.pattern", ("pattern",)),
-    "literal_error": ("choice.one_of", ("expected",)), "enum": ("choice.one_of", ("expected",)),
     "int_parsing": ("type.integer_text", ()), "int_from_float": ("type.integer_fraction", ()),
     "float_parsing": ("type.number_text", ()), "bool_parsing": ("type.bool_text", ()),
-    "datetime_parsing": ("type.datetime", ("error",)), "datetime_from_date_parsing": ("type.datetime",
-                                                                                      ("error",)),
-    "datetime_type": ("type.datetime_type", ()), "date_parsing": ("type.date", ("error",)),
-    "date_from_datetime_parsing": ("type.date", ("error",)), "timezone_aware": ("type.timezone", ()),
-    "json_invalid": ("request.json_invalid", ("error",)),
+    "datetime_parsing": ("type.datetime", ()), "datetime_from_date_parsing": ("type.datetime", ()),
+    "datetime_type": ("type.datetime_type", ()), "date_parsing": ("type.date", ()),
+    "date_from_datetime_parsing": ("type.date", ()), "date_type": ("type.date", ()),
+    "timezone_aware": ("type.timezone", ()),
 }
+#: pydantic error types whose ``expected`` lists the allowed values
+CHOICE_TYPES = ("literal_error", "enum")
+
+_LITERAL = re.compile(r"""'(?:[^'\\]|\\.)*'|"(?:[^"\\]|\\.)*"|-?\d+(?:\.\d+)?|True|False|None""")
+
+
+def allowed_values(expected: str) -> list | None:
+    """pydantic's ``ctx["expected"]`` (``"'a', 'b' or 'c'"``, the reprs of the allowed values)
+    as the list of values; None when it is not such a list."""
+    values = []
+    for token in _LITERAL.findall(expected):
+        try:
+            values.append(ast.literal_eval(token))
+        except (SyntaxError, ValueError):
+            return None
+    if not values or messages.render("choice.one_of", {"expected": values}) != f"Input should be {expected}":
+        return None
+    return values
 
 
 def pydantic_problem(err: Any, field: str | None, codes: dict[str, str] = REQUEST_CODES) -> Problem:
     """One pydantic error as a coded :class:`Problem`: StarCal's own codes (raised with
     :func:`starcal.messages.pydantic_error`) keep their code and params; pydantic's types map to
-    a code whose params come from the error's ``ctx`` and whose text is pydantic's own."""
+    a code whose params come from the error's ``ctx`` (allowed values as a list, a JSON syntax
+    error as a nested ``json.*`` message); any other type is ``request.invalid`` with the type
+    and pydantic's text as a detail."""
     kind = str(err.get("type", ""))
     ctx = err.get("ctx") or {}
     if kind in codes:
@@ -268,21 +287,17 @@ def pydantic_problem(err: Any, field: str | None, codes: dict[str, str] = REQUES
     if kind in messages.MESSAGES:  # a StarCal validator's refusal
         return Problem(field, kind, messages.jsonable(ctx), str(err.get("msg", "")))
     if kind == "json_invalid":
-        return Problem.of("request.json_invalid", field, error=str(ctx.get("error", "syntax error")))
+        problem = jsontext.syntax_problem(str(ctx.get("error", "")))
+        return Problem.of("request.json_invalid", field, problem=problem)
+    if kind in CHOICE_TYPES:
+        values = allowed_values(str(ctx.get("expected", "")))
+        if values is not None:
+            return Problem.of("choice.one_of", field, expected=values)
     if kind in PYDANTIC_CODES:
         code, names = PYDANTIC_CODES[kind]
-        params = messages.jsonable({n: ctx.get(n) for n in names})
-        return Problem(field, code, params, type_message(err))
-    return Problem(field, "request.invalid", {"type": kind, "error": type_message(err)}, type_message(err))
-
-
-def type_message(err: Mapping[str, object]) -> str:
-    """A pydantic error's message in StarCal's words (types, value errors)."""
-    kind = str(err.get("type", ""))
-    if kind in TYPE_CODES:
-        return messages.MESSAGES[TYPE_CODES[kind]]
-    msg = str(err.get("msg", "invalid"))
-    return msg.removeprefix("Value error, ")
+        return Problem.of(code, field, **{n: ctx.get(n) for n in names})
+    detail = str(err.get("msg", "invalid")).removeprefix("Value error, ")
+    return Problem.of("request.invalid", field, type=kind, detail=detail)
 
 
 def wants_skip_bad(data: Any) -> bool:
@@ -346,8 +361,8 @@ def loads(text: str | bytes, skip_bad: bool = False, options: dict | None = None
     try:
         data = jsontext.loads(text, parse_constant=float)
     except json.JSONDecodeError as exc:
-        raise InputError.of("body.json_syntax", None, msg=exc.msg, lineno=exc.lineno,
-                            colno=exc.colno) from None
+        raise InputError.of("body.json_syntax", None, problem=jsontext.syntax_problem(exc.msg),
+                            lineno=exc.lineno, colno=exc.colno) from None
     if options and isinstance(data, dict):
         own = data.get("options")
         data["options"] = {**(own if isinstance(own, dict) else {}), **options}

@@ -15,6 +15,7 @@ from collections.abc import Callable
 from typing import Any
 
 from .errors import InputError
+from .messages import message_of
 
 MAX_INT_DIGITS = 30
 
@@ -63,3 +64,24 @@ def loads(text: str | bytes, parse_constant: Callable[[str], Any] | None = None)
         raise InputError.of("request.long_integer",
                             _key_of_long_int(text),
                             max_int_digits=MAX_INT_DIGITS) from None
+
+
+#: Python's json error messages (json.decoder, _json.c) by their start → message code
+SYNTAX_CODES = (
+    ("Expecting value", "json.expecting_value"),
+    ("Expecting property name", "json.expecting_property_name"),
+    ("Expecting ':'", "json.expecting_colon"),
+    ("Expecting ','", "json.expecting_comma"),
+    ("Unterminated string", "json.unterminated_string"),
+    ("Invalid control character", "json.control_character"),
+    ("Invalid \\", "json.invalid_escape"),
+    ("Extra data", "json.extra_data"),
+    ("Illegal trailing comma", "json.trailing_comma"),
+)
+
+
+def syntax_problem(msg: str) -> dict[str, Any]:
+    """What a ``json.JSONDecodeError`` message says, as a message to nest (``{"code", "params"}``):
+    ``"Expecting ',' delimiter"`` → ``json.expecting_comma``; anything else ``json.syntax``."""
+    code = next((c for start, c in SYNTAX_CODES if msg.startswith(start)), "json.syntax")
+    return message_of(code)

@@ -23,7 +23,8 @@ def render(code: str, params: Mapping[str, Any]) -> str:
     """The English text of ``code`` with ``params`` filled in (KeyError: an unknown code).
 
     A param may itself be a message (``{"code", "params"}``, e.g. a Problem's ``to_dict()``)
-    or a list of them (joined with "; "): ``"HIP {hip}: {problem}"``.
+    or a list of them (joined with "; "): ``"HIP {hip}: {problem}"``; a list of plain values
+    reads as pydantic lists allowed values (``'a', 'b' or 'c'``).
     """
     return MESSAGES[code].format(**{k: _text(v) for k, v in params.items()})
 
@@ -37,6 +38,9 @@ def _text(value: Any) -> Any:
         return render(value["code"], value["params"])
     if isinstance(value, list) and value and all(_is_message(v) for v in value):
         return "; ".join(render(v["code"], v["params"]) for v in value)
+    if isinstance(value, list):  # allowed values, as pydantic says them: 'a', 'b' or 'c'
+        items = [repr(v) for v in value]
+        return " or ".join([", ".join(items[:-1]), items[-1]] if len(items) > 1 else items)
     return value
 
 
@@ -137,7 +141,7 @@ MESSAGES: dict[str, str] = {
     "auth.throttled": "too many failed sign-ins: wait {seconds} s before trying again",
     "auth.token_invalid": "token invalid, expired or signed out: sign in again",
     "auth.wrong_password": "wrong username or password",
-    "backup.failed": "{cmd} failed: {strip}",
+    "backup.failed": "{cmd} failed: {detail}",
     "backup.memory": "an in-memory SQLite database cannot be backed up or restored",
     "backup.no_such_directory": "no such directory: {parent}",
     "backup.no_such_file": "no such file: {source}",
@@ -150,7 +154,7 @@ MESSAGES: dict[str, str] = {
         "postgresql-client)"
     ),
     "body.empty": "the request body is empty: send a JSON document",
-    "body.json_syntax": "not valid JSON: {msg} at line {lineno} column {colno}",
+    "body.json_syntax": "not valid JSON at line {lineno} column {colno}: {problem}",
     "body.non_finite_literal": "{args} is not valid JSON: a reading must be a finite number",
     "body.not_utf8": "the body is not UTF-8 text",
     "body.too_deep": "JSON nested too deeply",
@@ -175,7 +179,9 @@ MESSAGES: dict[str, str] = {
     "catalog.not_number": "not a number: {text_value!r}",
     "catalog.os_bsc_empty": "the file holds no OS-BSC records",
     "catalog.os_bsc_place_range": "right ascension or declination out of range",
-    "catalog.os_bsc_record": "not an OS-BSC record: {exc}",
+    "catalog.os_bsc_record": (
+        "not an OS-BSC record: columns {first}-{last} ({column}) hold {text!r}, not a number"
+    ),
     "catalog.parallax": "parallax {parallax:g} mas is outside {low:g} ... {high:g} mas",
     "catalog.proper_motion": (
         "proper motion {pm:.0f} mas/yr is over {max_pm:.0f} mas/yr (11\"/yr): proper motions are in mas/yr"
@@ -190,11 +196,12 @@ MESSAGES: dict[str, str] = {
     "checker.no_such_grade": "rule set {name!r} has no grade {grade!r}; it has grade {grades}",
     "checker.unknown_rule_set": "unknown rule set {name!r}; known: {known}",
     "choice.one_of": "Input should be {expected}",
-    "client.error": "{error}",
-    "client.refused": "{message} (HTTP {status})",
+    "client.error": "{detail}",
+    "client.refused": "{problem} (HTTP {status})",
+    "client.refused_text": "{detail} (HTTP {status})",
     "config.log_format": "{log_format!r}: use one of {formats}",
     "config.log_level": "{level!r}: use one of {levels}",
-    "context.reduction_failed": "the reduction could not be computed from this input ({name}: {exc})",
+    "context.reduction_failed": "the reduction could not be computed from this input ({name}: {detail})",
     "db.conflict": (
         "conflicts with a stored record (a name, serial or client_id already in use, or a reference to a "
         "missing record)"
@@ -205,7 +212,7 @@ MESSAGES: dict[str, str] = {
     "db.out_of_range": (
         "a value is out of the range the database stores (a number too large, or text it cannot hold)"
     ),
-    "db.overflow": "a number is too large to look up or store ({error})",
+    "db.overflow": "a number is too large to look up or store ({detail})",
     "db.unavailable": "the database is busy or unavailable; retry shortly",
     "deflection.both_components": (
         "give both components of the deflection of the vertical (ξ north, η east, arcsec) to convert "
@@ -224,7 +231,7 @@ MESSAGES: dict[str, str] = {
     "eop.no_such_file": "no such file: {path}",
     "eop.no_upload": "no EOP upload {upload_id}: `GET /api/v1/eop` lists them",
     "eop.not_finals": (
-        "{path} is not an IERS finals2000A / Bulletin A file ({exc}). Download finals2000A.all, "
+        "{path} is not an IERS finals2000A / Bulletin A file ({detail}). Download finals2000A.all, "
         "finals2000A.data or finals2000A.daily from the IERS and try again."
     ),
     "eop.not_text_file": "{file} is not a text file (UTF-8)",
@@ -299,9 +306,21 @@ MESSAGES: dict[str, str] = {
         "give face-right azimuths as read on the circle (about face-left + 180°)"
     ),
     "history.no_session": "no session {session_id}",
-    "http.error": "{detail}",
+    "http.error": "HTTP {status}: {detail}",
     "http.method_not_allowed": "Method Not Allowed",
     "http.not_found": "Not Found",
+    "json.control_character": "a control character (a tab or line break) inside text: write it as \\t or \\n",
+    "json.expecting_colon": "':' expected after the key",
+    "json.expecting_comma": "',' expected between two items",
+    "json.expecting_property_name": "a key in double quotes expected",
+    "json.expecting_value": (
+        "a value expected (a number, text in double quotes, true, false, null, a list or an object)"
+    ),
+    "json.extra_data": "more text after the end of the JSON document",
+    "json.invalid_escape": "an invalid backslash escape inside text",
+    "json.syntax": "a syntax error",
+    "json.trailing_comma": "a comma before the closing bracket",
+    "json.unterminated_string": "text not closed by a double quote",
     "length.list_max": "List should have at most {max_length} items after validation, not {actual_length}",
     "length.list_min": "List should have at least {min_length} items after validation, not {actual_length}",
     "length.text_max": "String should have at most {max_length} characters",
@@ -321,6 +340,8 @@ MESSAGES: dict[str, str] = {
         "options.min_elevation_deg to override"
     ),
     "low_elevation.degrees": "must be a number of degrees from 0 to 90",
+    "low_elevation.uncertainty_raytrace": "change for a lapse rate 1 K/km off",
+    "low_elevation.uncertainty_two_term": "|ray trace - two-term| at each reading's elevation and meteo",
     "low_elevation.unknown_model": "unknown model {name!r}: use {models}",
     "miss_distance.beyond_field": (
         "{v:g}″ is beyond the field of view (±{value:g}″, camera.field_of_view_{axis}_arcsec {fov:g}″): "
@@ -356,7 +377,8 @@ MESSAGES: dict[str, str] = {
         "known_longitude_deg set"
     ),
     "personal_equation.not_equal_altitude": "not an equal-altitude report (method must be 'equal_altitude')",
-    "personal_equation.not_json": "{path} is not JSON: {exc}",
+    "personal_equation.not_json": "{path} is not JSON: line {lineno} column {colno}: {problem}",
+    "personal_equation.not_utf8": "{path} is not UTF-8 text",
     "personal_equation.post_before_pre": (
         "POST ({epoch_utc}) is older than PRE ({epoch_utc_2}): give the pre-campaign calibration first"
     ),
@@ -364,7 +386,7 @@ MESSAGES: dict[str, str] = {
     "planning.latitude": "must be a number within [-90, 90] degrees",
     "planning.longitude": "must be a number within [-180, 360] degrees",
     "pointing.fit_or_terms": "give either fit (a fit report: its {key} are kept) or terms, not both",
-    "pointing.json_syntax": "not valid JSON: {msg} at line {lineno}",
+    "pointing.json_syntax": "not valid JSON at line {lineno} column {colno}: {problem}",
     "pointing.lengths_differ": (
         "{n_azimuth_deg} azimuths but {n_elevation_deg} elevations: give one of each per reading"
     ),
@@ -386,14 +408,14 @@ MESSAGES: dict[str, str] = {
         "the model diverges at this elevation (tan E, sec E near the zenith): correct readings below 89.9°"
     ),
     "pointing_export.database": (
-        "cannot read the database ({name}): is STARCAL_DATABASE_URL a migrated StarCal database (starcal "
+        "cannot read the database ({detail}): is STARCAL_DATABASE_URL a migrated StarCal database (starcal "
         "serve --migrate-only)?"
     ),
     "pointing_export.no_key": "set STARCAL_API_KEY to a station key to read from --server",
     "pointing_export.no_session": "no session {session_id} in the database",
     "pointing_export.server_url": "{server!r}: give the server's URL, e.g. http://starcal:8000",
     "pointing_export.session_id": "session ids start at 1",
-    "pointing_export.unreachable": "server unreachable: {exc}",
+    "pointing_export.unreachable": "server unreachable: {detail}",
     "pointing_model.clip_sigma": "clip_sigma must be positive (e.g. 3)",
     "pointing_model.correlation_limit": "correlation_limit must be between 0 and 1 (e.g. 0.95)",
     "pointing_model.fitted_and_fixed": "{key} is both fitted and fixed: list it in one place only",
@@ -489,9 +511,9 @@ MESSAGES: dict[str, str] = {
     "registers.serial_exists": "an instrument with serial {serial!r} exists",
     "request.duplicate_key": "the key {key!r} is given twice in one JSON object: send each field once",
     "request.finite_number": "must be a finite number (NaN and Infinity are not accepted)",
-    "request.invalid": "{error}",
+    "request.invalid": "invalid value (validation error {type}): {detail}",
     "request.invalid_request": "invalid request",
-    "request.json_invalid": "not valid JSON: {error}",
+    "request.json_invalid": "not valid JSON: {problem}",
     "request.long_integer": (
         "a number has more than {max_int_digits} digits: send readings as ordinary numbers"
     ),
@@ -507,7 +529,7 @@ MESSAGES: dict[str, str] = {
         "own sessions only (ask a supervisor for a key with another scope)"
     ),
     "scopes.read_only": "this station key has the read scope: it may only read",
-    "serve.listen": "cannot listen on {host}:{port}: {strerror}",
+    "serve.listen": "cannot listen on {host}:{port}: {detail}",
     "serve.migrate_flags": "--migrate-only and --no-migrate contradict each other",
     "serve.port_in_use": (
         "port {port} on {host} is already in use (another starcal serve?): stop that program or choose "
@@ -580,6 +602,8 @@ MESSAGES: dict[str, str] = {
         "empty file: a TPOINT file starts with a caption line, then ': ALTAZ', the run-parameters line and "
         "one record per star"
     ),
+    "tpoint_file.found_numbers": "{n} numbers",
+    "tpoint_file.found_text": "a non-number",
     "tpoint_file.height": "height {h:g} m is out of range (-500..9000)",
     "tpoint_file.humidity": "relative humidity {rh:g} must be a fraction 0..1",
     "tpoint_file.latitude": "latitude {latitude} is not a latitude (±d m s, |φ| ≤ 90°)",
@@ -612,7 +636,7 @@ MESSAGES: dict[str, str] = {
     "tpoint_file.raw_elevation": "raw elevation {value:g}° is not an elevation (-90..90)",
     "tpoint_file.record_numbers": (
         "expected 4 numbers (observed azimuth, observed elevation, raw azimuth, raw elevation, degrees; or "
-        "12 as d m s), optionally followed by the sidereal time (h m); found {what}: {body!r}"
+        "12 as d m s), optionally followed by the sidereal time (h m); found {found}: {body!r}"
     ),
     "tpoint_file.record_values": "{problems}",
     "tpoint_file.run_parameters": "run parameters: {problem}",
@@ -620,8 +644,8 @@ MESSAGES: dict[str, str] = {
     "tpoint_file.wavelength": "wavelength {wl:g} µm is out of range",
     "type.bool": "must be true or false",
     "type.bool_text": "Input should be a valid boolean, unable to interpret input",
-    "type.date": "Input should be a valid date in the format YYYY-MM-DD, {error}",
-    "type.datetime": "Input should be a valid datetime, {error}",
+    "type.date": "Input should be a valid date in the format YYYY-MM-DD, e.g. 2024-03-01",
+    "type.datetime": "Input should be a valid datetime in ISO 8601, e.g. 2024-03-01T21:15:30Z",
     "type.datetime_type": "Input should be a valid datetime",
     "type.integer": "must be a whole number (not text, true or false)",
     "type.integer_fraction": "Input should be a valid integer, got a number with a fractional part",

@@ -61,15 +61,11 @@ _check_every_report_against_the_published_schema()
 def _check_every_error_answer_carries_a_code() -> None:
     """Every 4xx/5xx answer the suite's TestClients receive is ``{"detail": [...]}`` whose every
     item carries a ``code`` of starcal.messages and its ``params`` (so the apps can say it in
-    the user's language); for StarCal's own codes the English ``message`` is exactly the
-    template filled with the params. An answer without them fails the test that got it."""
-    from starcal.exchange import PYDANTIC_CODES
+    the user's language) and its English ``message`` is exactly the code's template filled with
+    the params (pydantic's refusals too). An answer without them fails the test that got it."""
     from starcal.messages import MESSAGES, render
     from starlette.testclient import TestClient
 
-    pydantic_worded = {code for code, _ in PYDANTIC_CODES.values()} | {"request.invalid", "http.error",
-                                                                        "http.not_found",
-                                                                        "http.method_not_allowed"}
     original = TestClient.request
 
     def request(self, method, url, *args, **kwargs):
@@ -84,9 +80,8 @@ def _check_every_error_answer_carries_a_code() -> None:
                     f"{method} {url} → {answer.status_code}: a problem without a known code: {item!r}")
                 assert not (code == "request.invalid" and params.get("type") == "value_error"), (
                     f"{method} {url}: a validator raised a bare ValueError: {item!r}")
-                if code not in pydantic_worded:
-                    assert render(code, params) == item["message"], (
-                        f"{method} {url}: {code} {params} does not render to {item['message']!r}")
+                assert render(code, params) == item["message"], (
+                    f"{method} {url}: {code} {params} does not render to {item['message']!r}")
         return answer
 
     TestClient.request = request  # type: ignore[method-assign]

@@ -49,6 +49,8 @@ DYNAMIC_CODES = {
     ("errors.py", "code"),                  # InputError.of, Problem.of
     ("messages.py", "code"),                # pydantic_error
     ("exchange.py", "codes[kind]"),         # REQUEST_CODES / DOCUMENT_CODES: literal codes
+    ("exchange.py", "code"),                # PYDANTIC_CODES: literal codes
+    ("jsontext.py", "code"),                # SYNTAX_CODES: literal codes
 }
 #: where a Problem is built from parts rather than from a code (the pydantic and HTTP adapters)
 RAW_PROBLEMS = {"exchange.py", "api/errors.py", "messages.py"}
@@ -278,3 +280,238 @@ def test_refusals_of_the_web_layer_carry_codes(api):
     missing = _only(api.client.get("/api/v1/sites/987654", headers=api.h("observer")), 404)
     assert (missing["code"], missing["params"]) == ("record.not_found", {"what": "site", "id": 987654})
     assert missing["message"] == "no site with id 987654"
+
+
+# --- no foreign text inside the Chinese sentences (issue 13, "Language") ---------------------
+
+#: realistic values of the params that carry text from outside StarCal's templates (exception
+#: text, pydantic's words, a tool's stderr, the OS): what today's raise sites pass
+FOREIGN_SAMPLES: dict[str, object] = {
+    "detail": "could not convert string to float: 'abc'",
+    "exc": "could not convert string to float: 'abc'",
+    "error": "input is too short",
+    "msg": "Expecting ',' delimiter",
+    "reason": "connection refused",
+    "strerror": "Cannot assign requested address",
+    "strip": "pg_dump: error: connection to server failed",
+    "message": "no site with id 3",
+    "expected": ["arc_length", "time_angle", "equal_altitude"],
+    "problem": {"code": "json.expecting_comma", "params": {}},
+    "type": "union_tag_invalid",
+}
+#: English words of StarCal's own that some params carry (record kinds, statuses, roles …): the
+#: renderer gives them in zh-CN (SERVER_TERMS)
+TERM_SAMPLES = {
+    ("pairing.no_pair", "what"): "star (other than Polaris)", ("eop_checks.flag", "what"): "polar-motion",
+    ("eop_checks.measured_after_predicted", "what"): "UT1-UTC",
+    ("record.not_found", "what"): "base point", ("registers.name_exists", "what"): "pointing model",
+    ("sessions.transition", "status"): "submitted", ("sessions.transition", "new_status"): "approved",
+    ("auth.role_needed", "role"): "supervisor", ("auth.role_needed", "role_2"): "observer",
+    ("review.already", "state_now"): "excluded",
+}
+#: param names whose values are text from outside StarCal wherever they occur
+FOREIGN_PARAMS = {"detail", "exc", "error", "msg", "reason", "strerror", "strip", "message"}
+#: params shown as sent (a regular expression, a pydantic error type: fallback only), not prose
+VERBATIM = {("text.pattern", "pattern"), ("request.invalid", "type"), ("context.reduction_failed", "name")}
+#: a quoted technical detail after a full Chinese sentence: the one place foreign text may show
+QUOTED_DETAIL = re.compile(r"技术细节：「[^」]*」$")
+ASCII_WORD = re.compile(r"[A-Za-z]{3,}")
+#: technical names a param may carry in any language (time scales, formats, units, star ids)
+TECHNICAL_WORDS = {"UTC", "JSON", "CSV", "IERS", "EOP", "HIP", "arcsec", "Polaris"}
+
+
+def _zh_cases() -> list[dict]:
+    """Every code with realistic params: foreign-text params as the raise sites fill them, the
+    others with values that carry no letters (a name, a path or a number the user gave)."""
+    cases = []
+    for code, template in sorted(MESSAGES.items()):
+        params: dict = {}
+        for name, spec in fields_of(template).items():
+            if (code, name) in VERBATIM:
+                params[name] = "«0-9»"
+            elif (code, name) in TERM_SAMPLES:
+                params[name] = TERM_SAMPLES[(code, name)]
+            elif name in FOREIGN_SAMPLES and (name in FOREIGN_PARAMS or name in ("expected", "problem")):
+                params[name] = FOREIGN_SAMPLES[name]
+            elif spec.startswith(":"):
+                params[name] = 12.5
+            else:
+                params[name] = "«值»"
+        cases.append({"code": code, "params": params})
+    return cases
+
+
+def _literal_words(template: str) -> set[str]:
+    """The ASCII words the template itself writes (technical names: JSON, UTC, field paths)."""
+    literal = "".join(text for text, *_ in string.Formatter().parse(template.replace("{{", "(").replace(
+        "}}", ")")))
+    return set(ASCII_WORD.findall(literal))
+
+
+def _foreign_words(zh_templates: dict, cases: list[dict], rendered: list[str]) -> dict[str, list[str]]:
+    found = {}
+    for case, text in zip(cases, rendered, strict=True):
+        code = case["code"]
+        own = _literal_words(zh_templates[code]) | TECHNICAL_WORDS
+        for nested in (case["params"].get("problem"),):
+            if isinstance(nested, dict):
+                own |= _literal_words(zh_templates[nested["code"]])
+        words = [w for w in ASCII_WORD.findall(QUOTED_DETAIL.sub("", text)) if w not in own]
+        if words:
+            found[code] = words
+    return found
+
+
+def test_chinese_sentences_carry_no_foreign_text():
+    """Rendered in zh-CN with realistic params, no code shows an English word that is not its
+    template's own technical name: exception text, pydantic's words and other tools' output
+    appear only as a quoted technical detail (技术细节：「…」) after a full Chinese sentence,
+    and allowed values are listed in the words of frontend/enums.js."""
+    cases = _zh_cases()
+    zh, rendered = _js("console.log(JSON.stringify([m.SERVER_MESSAGES['zh-CN'],"
+                       " input.map((c) => m.render(c.code, c.params, 'zh-CN'))]));", cases)
+    assert not _foreign_words(zh, cases, rendered)
+    by_code = dict(zip([c["code"] for c in cases], rendered, strict=True))
+    assert by_code["choice.one_of"] == "取值应为角距法、时角法或等高法"
+    assert by_code["body.json_syntax"] == "不是有效的 JSON：第 «值» 行第 «值» 列，两项之间应为 ','"
+    assert by_code["eop.not_finals"].endswith("技术细节：「could not convert string to float: 'abc'」")
+    # every param that can carry foreign text is either quoted as a detail or structured
+    for code, template in zh.items():
+        for name in set(fields_of(template)) & FOREIGN_PARAMS:
+            assert f"「{{{name}}}」" in template or name == "detail" and "「{name}: {detail}」" in template, (
+                code, template)
+
+
+def test_the_foreign_text_check_fails_on_prose_params():
+    """The check is real: the templates as they were (issue 13) fail it."""
+    before = {"choice.one_of": "取值应为 {expected}", "catalog.os_bsc_record": "不是 OS-BSC 记录：{exc}",
+              "request.invalid": "输入无效：{error}",
+              "type.date": "应为 YYYY-MM-DD 格式的有效日期（{error}）"}
+    prose = "'arc_length', 'time_angle' or 'equal_altitude'"  # pydantic's ctx["expected"]
+    cases = [{"code": "choice.one_of", "params": {"expected": prose}},
+             {"code": "catalog.os_bsc_record", "params": {"exc": FOREIGN_SAMPLES["exc"]}},
+             {"code": "request.invalid", "params": {"error": "Input should be a valid dictionary"}},
+             {"code": "type.date", "params": {"error": "input is too short"}}]
+    rendered = _js("m.SERVER_MESSAGES['zh-CN'] = {...m.SERVER_MESSAGES['zh-CN'], ...input.before};"
+                   "console.log(JSON.stringify(input.cases.map((c) =>"
+                   " m.render(c.code, c.params, 'zh-CN'))));",
+                   {"before": before, "cases": cases})
+    assert isinstance(rendered, list)
+    assert set(_foreign_words(before, cases, rendered)) == set(before)
+
+
+def test_allowed_values_render_in_each_language():
+    """choice.one_of's list: pydantic's English in both renderers, enums.js's words in zh-CN
+    (a value of no enum, a term name or a number, as sent)."""
+    lists = [["L", "R"], ["observer", "supervisor", "admin"], [1, 2], ["IA", "IE", "NPAE"],
+             ["starcal-observations/1"], ["phototheodolite", "total_station", "other"]]
+    cases = [{"code": "choice.one_of", "params": {"expected": v}} for v in lists]
+    got = _js("m.SERVER_MESSAGES.en = input.en; console.log(JSON.stringify(input.cases.map((c) =>"
+              " [m.render(c.code, c.params, 'en'), m.render(c.code, c.params, 'zh-CN')])));",
+              {"en": MESSAGES, "cases": cases})
+    assert isinstance(got, list)
+    assert [en for en, _ in got] == [render(c["code"], c["params"]) for c in cases]
+    assert got[0][0] == "Input should be 'L' or 'R'"
+    assert [zh for _, zh in got] == ["取值应为盘左或盘右", "取值应为观测员、审核员或管理员", "取值应为1或2",
+                                     "取值应为'IA'、'IE'或'NPAE'", "取值应为'starcal-observations/1'",
+                                     "取值应为光电经纬仪、全站仪或其他"]
+
+
+def test_pydantic_and_json_tables_name_catalog_codes():
+    from starcal.exchange import PYDANTIC_CODES
+    from starcal.jsontext import SYNTAX_CODES
+
+    assert {code for code, _ in PYDANTIC_CODES.values()} <= set(MESSAGES)
+    assert {code for _, code in SYNTAX_CODES} <= set(MESSAGES)
+
+
+# --- pydantic's refusals as StarCal codes with structured params (both engines) --------------
+
+def _details(answer, status: int = 422) -> list[tuple]:
+    assert answer.status_code == status, answer.text
+    return [(d["field"], d["code"], d["params"]) for d in answer.json()["detail"]]
+
+
+def test_pydantic_refusals_carry_codes_and_structured_params(api):
+    h, sup = api.h("observer"), api.h("supervisor")
+    c = api.client
+    unknown = c.post("/api/v1/sessions", headers=h, json={"method": "bogus"})
+    assert _details(unknown) == [("method", "choice.one_of",
+                                  {"expected": ["arc_length", "time_angle", "equal_altitude"]})]
+    assert unknown.json()["detail"][0]["message"] == (
+        "Input should be 'arc_length', 'time_angle' or 'equal_altitude'")
+    session = c.post("/api/v1/sessions", headers=h, json={"method": "arc_length"})
+    assert session.status_code == 201, session.text
+    url = f"/api/v1/sessions/{session.json()['id']}/sightings"
+    good = {"target": "Polaris", "utc": "2024-03-01T20:00:00Z", "azimuth_deg": 10.0, "elevation_deg": 40.0}
+    assert _details(c.post(url, headers=h, json={**good, "azimuth_deg": "east"})) == [
+        ("azimuth_deg", "type.number", {})]
+    assert _details(c.post(url, headers=h, json={k: v for k, v in good.items() if k != "target"})) == [
+        ("target", "request.required", {})]
+    assert _details(c.post(url, headers=h, json={**good, "face": "X"})) == [
+        ("face", "choice.one_of", {"expected": ["L", "R"]})]
+    assert _details(c.post(url, headers=h, json={**good, "elevation_deg": 95})) == [
+        ("elevation_deg", "range.le", {"le": 90})]
+    assert _details(c.post(url, headers=h, json={**good, "utc": "2024-13-01T20:00:00Z"})) == [
+        ("utc", "type.datetime", {})]
+    assert _details(c.post(url, headers=h, json={**good, "target": ""})) == [
+        ("target", "length.text_min", {"min_length": 1})]
+    broken = c.post(url, headers={**h, "Content-Type": "application/json"},
+                    content=b'{"target": "Polaris" "x": 1}')
+    assert _details(broken) == [(None, "body.json_syntax", {
+        "problem": {"code": "json.expecting_comma", "params": {}}, "lineno": 1, "colno": 22})]
+    # a register: a limit must be positive (gt=0), a grade 1 or 2, a kind of the list
+    instrument = {"kind": "theodolite", "serial": f"params-{api.engine}"}
+    assert _details(c.post("/api/v1/instruments", headers=sup, json={
+        **instrument, "arc_sigma_max_arcsec": -1})) == [("arc_sigma_max_arcsec", "range.gt", {"gt": 0})]
+    assert _details(c.post("/api/v1/instruments", headers=sup, json={**instrument, "pe_grade": 3})) == [
+        ("pe_grade", "choice.one_of", {"expected": [1, 2]})]
+    kinds = _details(c.post("/api/v1/instruments", headers=sup, json={**instrument, "kind": "sextant"}))
+    assert kinds == [("kind", "choice.one_of", {"expected": [
+        "phototheodolite", "total_station", "theodolite", "telescope", "other"]})]
+    # FastAPI's own JSON parse (a body model): the syntax error as a nested json.* message
+    site = c.post("/api/v1/sites", headers={**sup, "Content-Type": "application/json"}, content=b'{"name": }')
+    assert [(code, params) for _, code, params in _details(site)] == [
+        ("request.json_invalid", {"problem": {"code": "json.expecting_value", "params": {}}})]
+
+
+def test_file_parsers_name_line_field_and_columns(api, data_dir, tmp_path):
+    """StarCal's own parsers say what is wrong in structured params (no exception text): an
+    OS-BSC line names its field, columns and text; a third party's refusal (astropy reading an
+    IERS file) is the ``detail`` param only."""
+    text = (data_dir / "os-bright-star-catalog" / "os-bright-star-catalog-hip.utf8").read_text("utf-8")
+    line = text.splitlines()[3]
+    bad = line[:44] + "twelve hours"[:12].ljust(12) + line[56:]
+    answer = api.client.post("/api/v1/catalogs", headers=api.h("supervisor"), json={
+        "name": f"osbsc-bad-{api.engine}", "format": "os-bsc", "content": "\n".join([line, bad])})
+    (field, code, params), = _details(answer)
+    assert (code, params) == ("catalog.os_bsc_record", {
+        "column": "ra_rad", "first": 45, "last": 56, "text": "twelve hours"}), answer.text
+    assert field.endswith("line 2"), field
+
+    from starcal.astro.eop import read_iers_file
+    from starcal.errors import InputError
+
+    path = tmp_path / "finals2000A.data"
+    path.write_text("hello world\nnot a finals file\n", encoding="utf-8")
+    with pytest.raises(InputError) as caught:
+        read_iers_file(path)
+    problem = caught.value.problems[0]
+    assert problem.code == "eop.not_finals" and set(problem.params) == {"path", "detail"}
+    assert "year" in problem.params["detail"]  # astropy's words, kept for the technician
+
+
+def test_json_syntax_errors_nest_what_is_wrong():
+    from starcal.errors import InputError
+    from starcal.exchange import loads
+
+    cases = (('{"method": "arc_length",\n "sightings": [1,]', "json.expecting_value", (2, 18)),
+             ('{"a": 1} extra', "json.extra_data", (1, 10)),
+             ('{"a": "tab\there"}', "json.control_character", (1, 11)),
+             ("{'a': 1}", "json.expecting_property_name", (1, 2)))
+    for text, code, (line, column) in cases:
+        with pytest.raises(InputError) as caught:
+            loads(text)
+        p = caught.value.problems[0]
+        assert (p.code, p.params) == ("body.json_syntax", {
+            "problem": {"code": code, "params": {}}, "lineno": line, "colno": column}), text

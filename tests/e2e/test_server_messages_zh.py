@@ -101,3 +101,29 @@ def test_review_and_admin_pages_show_the_servers_refusals_in_chinese(new_context
     assert msg == f"名称：已存在名为 '{name}' 的测站（名称按 Unicode NFKC 规范化后比较）", msg
     _no_english(msg, _english_of(again))
     page.screenshot(path=str(test_output / "server-messages-admin-zh-CN.png"), full_page=True)
+
+
+def test_pydantic_refusals_read_as_whole_chinese_sentences(new_context, api_client):
+    """The server's own answers to an unknown method, an unknown instrument kind and a broken
+    JSON body, rendered by the page's servermessages.js: allowed values in the enum words of
+    enums.js, the JSON error as a Chinese sentence; no English word of the answers shows."""
+    answers = [
+        api_client.post("/api/v1/sessions", json={"method": "bogus"}),
+        api_client.post("/api/v1/instruments", json={"kind": "sextant",
+                                                     "serial": f"x-{uuid.uuid4().hex[:6]}"}),
+        api_client.post("/api/v1/sites", content=b'{"name": }', headers={"Content-Type": "application/json"}),
+    ]
+    items = []
+    for answer in answers:
+        assert answer.status_code == 422, answer.text
+        items += answer.json()["detail"]
+    assert [d["code"] for d in items] == ["choice.one_of", "choice.one_of", "request.json_invalid"]
+    page = new_context(viewport=LANDSCAPE, locale="zh-CN").new_page()
+    page.goto("/review/index.html?lang=zh-CN")
+    texts = page.evaluate("async (items) => { const m = await import('/servermessages.js');"
+                          " return items.map((d) => m.serverText(d, 'zh-CN')); }", items)
+    assert texts == ["取值应为角距法、时角法或等高法", "取值应为光电经纬仪、全站仪、经纬仪、望远镜或其他",
+                     "不是有效的 JSON：此处应为一个值（数值、双引号中的文本、true、false、null、列表或对象）"]
+    for text, item in zip(texts, items, strict=True):
+        _no_english(text, [item["message"]])
+        assert not set(re.findall(r"[A-Za-z]{3,}", text)) - {"JSON", "true", "false", "null"}, text

@@ -46,7 +46,7 @@ async def read_json(request: Request) -> Any:
         raise ApiError.of(422,
                           "body.json_syntax",
                           None,
-                          msg=exc.msg,
+                          problem=jsontext.syntax_problem(exc.msg),
                           lineno=exc.lineno,
                           colno=exc.colno) from None
     except RecursionError:

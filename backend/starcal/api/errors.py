@@ -100,8 +100,7 @@ def install(app: FastAPI) -> None:
         problem = getattr(exc, "problem", None)
         if not isinstance(problem, Problem):  # Starlette's own: no route, wrong method
             code = HTTP_CODES.get(exc.status_code, "http.error")
-            problem = Problem(None, code, {"status": exc.status_code, "detail": str(exc.detail)},
-                              str(exc.detail))
+            problem = Problem.of(code, None, status=exc.status_code, detail=str(exc.detail))
         return _json(exc.status_code, [problem], getattr(exc, "headers", None))
 
     @app.exception_handler(IntegrityError)
@@ -121,7 +120,7 @@ def install(app: FastAPI) -> None:
 
     @app.exception_handler(OverflowError)
     async def _overflow(_request: Request, exc: OverflowError) -> JSONResponse:
-        return _json(422, [Problem.of("db.overflow", None, error=str(exc))])
+        return _json(422, [Problem.of("db.overflow", None, detail=str(exc))])
 
     @app.exception_handler(OperationalError)
     async def _operational(_request: Request, exc: OperationalError) -> JSONResponse:

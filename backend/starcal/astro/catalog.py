@@ -142,6 +142,22 @@ def _os_bsc_field(line: str, name: str) -> str:
     return line[start - 1 : start - 1 + width].strip()
 
 
+def _os_bsc_unreadable(line: str) -> dict | None:
+    """The first numeric field of an OS-BSC line that is not a number (hip, ra, dec required;
+    the others may be blank): its name, columns (1-based, ReadMe) and text; None: all read."""
+    for key in ("hip", "ra_rad", "dec_rad", "parallax_mas", "pmra_cosdec_masyr", "pmdec_masyr",
+                "rv_kms", "vmag"):
+        text = _os_bsc_field(line, key)
+        if text == "" and key not in ("hip", "ra_rad", "dec_rad"):
+            continue
+        try:
+            int(text) if key == "hip" else float(text)
+        except ValueError:
+            start, width = _OS_BSC_FIELDS[key]
+            return {"column": key, "first": start, "last": start + width - 1, "text": text}
+    return None
+
+
 def read_os_bsc(text: str, name: str = "os-bsc") -> tuple[Catalog, list[dict]]:
     """Parse the OS bright-star catalog (fixed width, UTF-8; Hipparcos-2 astrometry, V, names).
 
@@ -155,19 +171,19 @@ def read_os_bsc(text: str, name: str = "os-bsc") -> tuple[Catalog, list[dict]]:
     for lineno, line in enumerate(text.splitlines(), start=1):
         if not line.strip():
             continue
-        try:
-            hip = int(_os_bsc_field(line, "hip"))
-            ra = float(_os_bsc_field(line, "ra_rad"))
-            dec = float(_os_bsc_field(line, "dec_rad"))
-            values = {
-                k: float(_os_bsc_field(line, k) or "nan")
-                for k in ("parallax_mas", "pmra_cosdec_masyr", "pmdec_masyr", "rv_kms", "vmag")
-            }
-        except ValueError as exc:
-            problems.append(Problem.of("catalog.os_bsc_record", f"line {lineno}", exc=exc))
+        bad = _os_bsc_unreadable(line)
+        if bad is not None:
+            problems.append(Problem.of("catalog.os_bsc_record", f"line {lineno}", **bad))
             if len(problems) >= 10:
                 break
             continue
+        hip = int(_os_bsc_field(line, "hip"))
+        ra = float(_os_bsc_field(line, "ra_rad"))
+        dec = float(_os_bsc_field(line, "dec_rad"))
+        values = {
+            k: float(_os_bsc_field(line, k) or "nan")
+            for k in ("parallax_mas", "pmra_cosdec_masyr", "pmdec_masyr", "rv_kms", "vmag")
+        }
         if not (0.0 <= ra < 2 * math.pi + 1e-9 and -math.pi / 2 <= dec <= math.pi / 2):
             problems.append(Problem.of("catalog.os_bsc_place_range", f"line {lineno}"))
             continue

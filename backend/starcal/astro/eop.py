@@ -153,7 +153,7 @@ def read_iers_file(path: Path) -> iers.IERS_A:
     except FileNotFoundError as exc:
         raise InputError.of("eop.no_such_file", "FILE", path=path) from exc
     except Exception as exc:  # astropy raises a variety of parse errors
-        raise InputError.of("eop.not_finals", "FILE", path=path, exc=exc) from exc
+        raise InputError.of("eop.not_finals", "FILE", path=path, detail=str(exc)) from exc
     if len(table) == 0:
         raise InputError.of("eop.no_rows", "FILE", path=path)
     return table

@@ -21,11 +21,28 @@ import sys
 from typing import NoReturn
 
 from .. import __version__
-from ..errors import InputError
+from ..errors import InputError, Problem
 
 #: command modules (starcal.cli.<name>), each defining ``register(subparsers)``
 COMMANDS = ("serve", "observe", "eop", "catalog", "reduce", "pointing", "personal_equation", "backup",
             "user", "push")
+
+
+def refused_problem(item: dict, where: str | None, status: int) -> Problem:
+    """One item of a server's refusal: its code and params nested (``client.refused``) when this
+    client knows the code and they give the server's own text, else that text as a detail."""
+    from ..messages import MESSAGES, render
+
+    code, params, message = item.get("code"), item.get("params"), str(item.get("message") or "")
+    if isinstance(code, str) and code in MESSAGES and isinstance(params, dict):
+        try:
+            same = render(code, params) == message
+        except (KeyError, IndexError, TypeError, ValueError):  # params of another version
+            same = False
+        if same:
+            return Problem.of("client.refused", where, problem={"code": code, "params": params},
+                              status=status)
+    return Problem.of("client.refused_text", where, detail=message, status=status)
 
 
 class _Parser(argparse.ArgumentParser):

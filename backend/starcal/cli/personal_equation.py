@@ -11,6 +11,7 @@ import json
 from pathlib import Path
 
 from ..errors import InputError
+from ..jsontext import syntax_problem
 from ._args import number
 
 
@@ -35,8 +36,11 @@ def load_report(path_text: str, field: str, eop_dir=None) -> dict:
         raise InputError.of("eop.no_such_file", field, path=path)
     try:
         data = json.loads(path.read_text(encoding="utf-8"))
-    except (json.JSONDecodeError, UnicodeDecodeError) as exc:
-        raise InputError.of("personal_equation.not_json", field, path=path, exc=exc) from None
+    except UnicodeDecodeError:
+        raise InputError.of("personal_equation.not_utf8", field, path=path) from None
+    except json.JSONDecodeError as exc:
+        raise InputError.of("personal_equation.not_json", field, path=path, problem=syntax_problem(exc.msg),
+                            lineno=exc.lineno, colno=exc.colno) from None
     if isinstance(data, dict) and "sightings" in data:
         from ..reductions import ReductionContext, reduce_document
 

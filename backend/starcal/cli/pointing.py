@@ -15,6 +15,7 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError
+from ..jsontext import syntax_problem
 from ._args import number
 
 
@@ -156,7 +157,8 @@ def run_correct(args: argparse.Namespace) -> int:
     try:
         model = json.loads(_read(str(args.model), "--model"))
     except json.JSONDecodeError as exc:
-        raise InputError.of("pointing.json_syntax", "--model", msg=exc.msg, lineno=exc.lineno) from None
+        raise InputError.of("pointing.json_syntax", "--model", problem=syntax_problem(exc.msg),
+                            lineno=exc.lineno, colno=exc.colno) from None
     if isinstance(model, dict) and isinstance(model.get("terms"), dict):
         model = model["terms"]
     doc = correct_document(loads(_read(args.file)), model)

@@ -13,7 +13,8 @@ import os
 import sys
 from pathlib import Path
 
-from ..errors import InputError, Problem
+from ..errors import InputError
+from . import refused_problem
 
 
 def add_parser(psub) -> None:
@@ -40,11 +41,10 @@ def from_server(server: str, session_id: int) -> str:
             return client.request("GET", f"/api/v1/exports/sessions/{session_id}.tpoint").text
         except Refused as exc:
             field = "SESSION" if exc.status == 404 else None
-            raise InputError.collect([Problem.of("client.refused", d.get("field") or field,
-                                                 message=d.get("message"), status=exc.status)
+            raise InputError.collect([refused_problem(d, d.get("field") or field, exc.status)
                                       for d in exc.detail]) from None
         except Unreachable as exc:
-            raise InputError.of("pointing_export.unreachable", "--server", exc=exc) from None
+            raise InputError.of("pointing_export.unreachable", "--server", detail=str(exc)) from None
 
 
 def from_database(session_id: int) -> str:
@@ -78,7 +78,7 @@ def from_database(session_id: int) -> str:
             caption = f"StarCal session {s.id}" + (f" {s.title}" if s.title else "")
     except SQLAlchemyError as exc:
         raise InputError.of("pointing_export.database", "SESSION",
-                            name=type(exc).__name__) from None
+                            detail=type(exc).__name__) from None
     finally:
         database.dispose()
     try:

@@ -20,6 +20,7 @@ import sys
 from pathlib import Path
 
 from ..errors import InputError, Problem
+from . import refused_problem
 
 ENV_KEY = "STARCAL_API_KEY"
 
@@ -56,9 +57,8 @@ def _server(url: str) -> str:
 
 def _refused(exc, where: str) -> InputError:
     """A server refusal as an InputError (exit 2), its fields kept."""
-    problems = [Problem.of("client.refused", d.get("field") or where, message=d.get("message"),
-                           status=exc.status)
-                for d in exc.detail] or [Problem.of("client.error", where, error=str(exc))]
+    problems = [refused_problem(d, d.get("field") or where, exc.status)
+                for d in exc.detail] or [Problem.of("client.error", where, detail=str(exc))]
     return InputError.collect(problems)
 
 
@@ -151,4 +151,4 @@ def _open_spool(path, field: str):
     try:
         return Spool(path)
     except (ValueError, OSError) as exc:
-        raise InputError.of("client.error", field, error=str(exc)) from None
+        raise InputError.of("client.error", field, detail=str(exc)) from None

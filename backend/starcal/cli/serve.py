@@ -55,7 +55,7 @@ def check_port_free(host: str, port: int) -> None:
                                 "--host",
                                 host=host,
                                 port=port,
-                                strerror=exc.strerror) from None
+                                detail=exc.strerror) from None
 
 
 def register(sub) -> None:

@@ -131,4 +131,4 @@ def _run(cmd: list[str], u: URL) -> None:
         env["PGPASSWORD"] = u.password
     done = subprocess.run(cmd, capture_output=True, text=True, env=env)
     if done.returncode != 0:
-        raise InputError.of("backup.failed", "FILE", cmd=cmd[0], strip=done.stderr.strip()[:2000])
+        raise InputError.of("backup.failed", "FILE", cmd=cmd[0], detail=done.stderr.strip()[:2000])

@@ -19,6 +19,7 @@ from ..astro.refraction_model import DEFAULT_MODEL, MODELS, RefractionModel
 from ..astro.spherical import ARCSEC_PER_RAD
 from ..errors import InputError, Problem
 from ..exchange import Document
+from ..messages import message_of
 
 OPTIONS = {
     "refraction_model": "'two_term' (ERFA refco, the default) or 'raytrace' (Hohenkerk & Sinclair)",
@@ -90,7 +91,8 @@ def refused(model, limits, fields: list[str], elevation_obs_rad, meteo) -> list[
                    el_deg=el_deg[k],
                    min_elevation_deg=limits.min_elevation_deg,
                    u=u,
-                   uncertainty=model.describe()['uncertainty'])
+                   uncertainty=message_of("low_elevation.uncertainty_raytrace" if model.name == "raytrace"
+                                          else "low_elevation.uncertainty_two_term"))
         for k, u in zip(np.flatnonzero(low), unc, strict=True)
     ]
 

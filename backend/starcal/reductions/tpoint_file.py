@@ -241,10 +241,11 @@ def read_tpoint(text: str, azimuth_convention: str | None = None) -> TpointRun:
         tokens = body.split()
         vals = _floats(tokens)
         if vals is None or len(vals) not in (4, 6, 12, 14):
-            what = "a non-number" if vals is None else f"{len(vals)} numbers"
+            found = (message_of("tpoint_file.found_text") if vals is None
+                     else message_of("tpoint_file.found_numbers", n=len(vals)))
             problems.append(Problem.of("tpoint_file.record_numbers",
                                        f"line {lineno}",
-                                       what=what,
+                                       found=found,
                                        body=body))
             continue
         if len(vals) >= 12:  # sexagesimal: d m s per angle, the sign on the degrees

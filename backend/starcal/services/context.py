@@ -100,7 +100,7 @@ def run_reduction(doc: Document, ctx: ReductionContext) -> dict[str, Any]:
     except Exception as exc:  # a reduction that cannot proceed on this input is the input's problem
         log.exception("reduction failed")
         raise ApiError.of(422, "context.reduction_failed", "sightings", name=type(exc).__name__,
-                          exc=exc) from None
+                          detail=str(exc)) from None
     return reports.validated(jsonable(report))
 
 

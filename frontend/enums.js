@@ -75,6 +75,7 @@ const WORDS = {
   scope: { ingest: ["ingest", "录入"], read: ["read", "只读"], account: ["account", "账户的全部权限"] },
   coordinates: { astronomical: ["astronomical", "天文坐标"], geodetic: ["geodetic", "大地坐标"] },
   decision: { approve: ["approve", "批准"], return: ["return", "退回"] },
+  part: { sightings: ["sightings", "观测记录"], results: ["results", "归算结果"], checks: ["checks", "检查结果"] },
   convention: {
     south0_east90: ["south = 0°, east = 90°", "南为 0°、东为 90°"],
     south0_west90: ["south = 0°, west = 90°", "南为 0°、西为 90°"],
@@ -131,7 +132,7 @@ export function label(kind, value) {
 
 /** Kinds whose values a request sends, in the order :func:`choiceWord` looks a value up. */
 const CHOICE_KINDS = ["method", "status", "role", "mode", "pairing", "face", "phase", "instrument_kind", "scope",
-  "coordinates", "decision", "convention"];
+  "coordinates", "decision", "convention", "part"];
 
 /**
  * The word in ``lang`` for a value the server lists as allowed (any request enum), undefined

@@ -330,6 +330,7 @@ export const SERVER_MESSAGES = {
     "type.bool": "须为 true 或 false",
     "type.bool_text": "应为有效的布尔值，无法解析输入",
     "type.date": "应为 YYYY-MM-DD 格式的有效日期，例如 2024-03-01",
+    "type.date_only": "请给出不含时刻的日期，例如 2024-03-01",
     "type.datetime": "应为 ISO 8601 格式的有效日期时间，例如 2024-03-01T21:15:30Z",
     "type.datetime_type": "应为有效的日期时间",
     "type.integer": "须为整数（不能是文本、true 或 false）",

@@ -224,7 +224,7 @@ def problems_from_validation(exc: ValidationError, prefix: str = "") -> list[Pro
 TYPE_CODES = {
     "float_type": "type.number", "int_type": "type.integer", "string_type": "type.text",
     "bool_type": "type.bool", "dict_type": "type.object", "list_type": "type.list",
-    "model_type": "type.object",
+    "model_type": "type.object", "model_attributes_type": "type.object",
 }
 
 #: pydantic error types with a StarCal wording (in a request body)
@@ -252,6 +252,7 @@ PYDANTIC_CODES = {
     "datetime_parsing": ("type.datetime", ()), "datetime_from_date_parsing": ("type.datetime", ()),
     "datetime_type": ("type.datetime_type", ()), "date_parsing": ("type.date", ()),
     "date_from_datetime_parsing": ("type.date", ()), "date_type": ("type.date", ()),
+    "date_from_datetime_inexact": ("type.date_only", ()),
     "timezone_aware": ("type.timezone", ()),
 }
 #: pydantic error types whose ``expected`` lists the allowed values

@@ -645,6 +645,7 @@ MESSAGES: dict[str, str] = {
     "type.bool": "must be true or false",
     "type.bool_text": "Input should be a valid boolean, unable to interpret input",
     "type.date": "Input should be a valid date in the format YYYY-MM-DD, e.g. 2024-03-01",
+    "type.date_only": "give a date without a time of day, e.g. 2024-03-01",
     "type.datetime": "Input should be a valid datetime in ISO 8601, e.g. 2024-03-01T21:15:30Z",
     "type.datetime_type": "Input should be a valid datetime",
     "type.integer": "must be a whole number (not text, true or false)",

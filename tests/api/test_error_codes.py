@@ -417,6 +417,62 @@ def test_allowed_values_render_in_each_language():
                                      "取值应为光电经纬仪、全站仪或其他"]
 
 
+def _request_enums() -> set:
+    """Every allowed value a request may be refused for (choice.one_of): the enums and consts
+    of the OpenAPI document's parameters and request bodies."""
+    import tempfile
+
+    from starcal.api.app import create_app
+    from starcal.config import Settings
+
+    with tempfile.TemporaryDirectory() as tmp:
+        app = create_app(Settings(data_dir=tmp, secret_key="openapi-only-key-0123456789abcdef"))
+        doc = app.openapi()
+        app.state.database.dispose()
+    schemas, found, seen = doc["components"]["schemas"], set(), set()
+
+    def walk(node):
+        if isinstance(node, dict):
+            ref = node.get("$ref", "").split("/")[-1]
+            if ref and ref not in seen:
+                seen.add(ref)
+                walk(schemas[ref])
+            found.update(node.get("enum", ()))
+            if "const" in node:
+                found.add(node["const"])
+            for v in node.values():
+                walk(v)
+        elif isinstance(node, list):
+            for v in node:
+                walk(v)
+
+    for ops in doc["paths"].values():
+        for op in ops.values():
+            walk([p.get("schema") for p in op.get("parameters", [])])
+            walk(op.get("requestBody"))
+    return found
+
+
+#: allowed values shown as sent in every language: format ids, pointing-term names
+AS_SENT = {"starcal-observations/1", "csv", "os-bsc",
+           "IA", "IE", "CA", "NPAE", "AN", "AW", "TF", "TX", "HECE"}
+
+
+def test_every_allowed_value_of_a_request_has_chinese_words():
+    """Each text value a request's enum allows (methods, statuses, roles, faces, kinds, scopes …)
+    reads in 简体中文 when choice.one_of lists it; only format ids and term names stay as sent."""
+    values = sorted(v for v in _request_enums() if isinstance(v, str))
+    assert {"arc_length", "L", "phototheodolite", "ingest", "approve", "sightings"} <= set(values)
+    got = _js("const e = await import(input.enums);"
+              " console.log(JSON.stringify(input.values.map((v) => e.choiceWord(v, 'zh-CN') ?? null)));",
+              {"enums": (REPO / "frontend" / "enums.js").as_uri(), "values": values})
+    assert isinstance(got, list)
+    words = dict(zip(values, got, strict=True))
+    missing = sorted(v for v, w in words.items() if w is None and v not in AS_SENT)
+    assert not missing, f"no zh-CN word in frontend/enums.js for {missing}"
+    assert all(re.search(r"[\u4e00-\u9fff]", w) for w in words.values() if w is not None), words
+
+
 def test_pydantic_and_json_tables_name_catalog_codes():
     from starcal.exchange import PYDANTIC_CODES
     from starcal.jsontext import SYNTAX_CODES
@@ -469,6 +525,13 @@ def test_pydantic_refusals_carry_codes_and_structured_params(api):
     kinds = _details(c.post("/api/v1/instruments", headers=sup, json={**instrument, "kind": "sextant"}))
     assert kinds == [("kind", "choice.one_of", {"expected": [
         "phototheodolite", "total_station", "theodolite", "telescope", "other"]})]
+    # a calendar date: not a date, or a date with a time of day
+    for starts_on, code in (("2024-02-30", "type.date"), ("2024-03-01T10:00:00Z", "type.date_only")):
+        campaign = c.post("/api/v1/campaigns", headers=sup, json={"name": "c", "starts_on": starts_on})
+        assert _details(campaign) == [("starts_on", code, {})]
+    # a query parameter's choice
+    part = c.get(f"/api/v1/exports/sessions/{session.json()['id']}.csv", headers=h, params={"part": "all"})
+    assert _details(part) == [("part", "choice.one_of", {"expected": ["sightings", "results", "checks"]})]
     # FastAPI's own JSON parse (a body model): the syntax error as a nested json.* message
     site = c.post("/api/v1/sites", headers={**sup, "Content-Type": "application/json"}, content=b'{"name": }')
     assert [(code, params) for _, code, params in _details(site)] == [

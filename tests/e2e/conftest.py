@@ -3,6 +3,10 @@
 - ``server_url``: one ``starcal serve`` subprocess per test session on a free port, with a
   temporary SQLite data directory and STARCAL_ADMIN_PASSWORD (:data:`ADMIN_PASSWORD`).
 - ``server``: the same as a :class:`Server` (``.url``, ``.data_dir``, ``.restart()``).
+- ``@pytest.mark.both_engines``: the test runs twice, ``[sqlite]`` and ``[postgresql]``; in the
+  latter ``server`` (and every fixture on it) is ``pg_server``: ``starcal serve`` on a fresh
+  PostgreSQL schema (STARCAL_TEST_DATABASE_URL), migrated at start, started only when a test
+  needs it, dropped at the end; one per xdist worker. Unreachable PostgreSQL fails, never skips.
 - ``api_token(username, password)`` / ``admin_token``: bearer tokens; ``api_client``: an httpx
   client on the server signed in as admin; ``make_user(role)``: a fresh account and password.
 - ``browser``: Chromium (/usr/bin/chromium, headless) for the whole session; ``new_context``
@@ -16,19 +20,49 @@ from __future__ import annotations
 
 import shutil
 import uuid
+from contextlib import ExitStack
 from pathlib import Path
 
 import httpx
 import pytest
-from e2e_support import ADMIN_PASSWORD, CHROMIUM, CHROMIUM_ARGS, PORTRAIT, Server
+from e2e_support import ADMIN_PASSWORD, CHROMIUM, CHROMIUM_ARGS, ENGINES, PORTRAIT, Server, running_server
 
 
 @pytest.fixture(scope="session")
-def server(tmp_path_factory) -> Server:
-    srv = Server(tmp_path_factory.mktemp("starcal-e2e"))
-    srv.start()
-    yield srv
-    srv.stop()
+def servers(tmp_path_factory):
+    """``servers(engine)``: this session's server on ``engine``, started at its first use (the
+    PostgreSQL one only when a test asks for it), all stopped at the end of the session."""
+    started: dict[str, Server] = {}
+    with ExitStack() as stack:
+        def get(engine: str) -> Server:
+            if engine not in started:
+                data = tmp_path_factory.mktemp(f"starcal-e2e-{engine}")
+                started[engine] = stack.enter_context(running_server(engine, data))
+            return started[engine]
+
+        yield get
+
+
+@pytest.fixture(scope="session")
+def server(request, servers) -> Server:
+    """The SQLite server; in the ``[postgresql]`` run of a ``both_engines`` test, the PostgreSQL one
+    (and so are ``server_url``, ``api_client``, ``make_user``, ... built on it)."""
+    return servers(getattr(request, "param", "sqlite"))
+
+
+@pytest.fixture(scope="session")
+def pg_server(servers) -> Server:
+    """The server on a fresh PostgreSQL schema of STARCAL_TEST_DATABASE_URL (started lazily)."""
+    return servers("postgresql")
+
+
+def pytest_generate_tests(metafunc):
+    """``@pytest.mark.both_engines``: the test runs on SQLite and on PostgreSQL (``server``
+    parametrised indirectly, ids ``[sqlite]`` / ``[postgresql]``)."""
+    if metafunc.definition.get_closest_marker("both_engines"):
+        pg = pytest.mark.postgres
+        engines = [pytest.param(e, marks=pg if e == "postgresql" else ()) for e in ENGINES]
+        metafunc.parametrize("server", engines, indirect=True)
 
 
 @pytest.fixture(scope="session")

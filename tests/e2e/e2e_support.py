@@ -11,11 +11,15 @@ import socket
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager, nullcontext
 from dataclasses import dataclass, field
 from pathlib import Path
 
 import httpx
 import pytest
+from sqlalchemy import create_engine, text
+from starcal.db.scratch import postgres_problem, scratch_database
 
 CHROMIUM = "/usr/bin/chromium"
 CHROMIUM_ARGS = [
@@ -33,11 +37,17 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+#: the database engines the browser flows marked ``@pytest.mark.both_engines`` run on
+ENGINES = ("sqlite", "postgresql")
+
+
 @dataclass
 class Server:
-    """A running ``starcal serve`` subprocess."""
+    """A running ``starcal serve`` subprocess, on ``database_url`` (None: the default SQLite
+    file in ``data_dir``)."""
 
     data_dir: Path
+    database_url: str | None = None
     port: int = field(default_factory=_free_port)
     proc: subprocess.Popen | None = None
     log_path: Path | None = None
@@ -45,6 +55,21 @@ class Server:
     @property
     def url(self) -> str:
         return f"http://127.0.0.1:{self.port}"
+
+    @property
+    def effective_database_url(self) -> str:
+        """The database the server stores in (as ``Settings.effective_database_url``)."""
+        return self.database_url or f"sqlite:///{(self.data_dir / 'starcal.sqlite3').resolve()}"
+
+    def scalar(self, sql: str, **params):
+        """One value read straight from the server's database (SQLAlchemy, not the API): the
+        tests' proof that what the browser sent was stored on this engine, in this schema."""
+        engine = create_engine(self.effective_database_url)
+        try:
+            with engine.connect() as conn:
+                return conn.execute(text(sql), params).scalar()
+        finally:
+            engine.dispose()
 
     def env(self) -> dict:
         env = dict(os.environ)
@@ -56,7 +81,10 @@ class Server:
             "STARCAL_HOST": "127.0.0.1",
             "STARCAL_PORT": str(self.port),
         })
-        env.pop("STARCAL_DATABASE_URL", None)
+        if self.database_url:
+            env["STARCAL_DATABASE_URL"] = self.database_url
+        else:
+            env.pop("STARCAL_DATABASE_URL", None)
         return env
 
     def start(self, timeout_s: float = 120.0) -> None:
@@ -100,6 +128,26 @@ class Server:
 
     def log(self) -> str:
         return self.log_path.read_text(errors="replace")[-4000:] if self.log_path else ""
+
+
+@contextmanager
+def running_server(engine: str, data_dir: Path) -> Iterator[Server]:
+    """A started server on ``engine``: "sqlite" (the data directory's file) or "postgresql" (a
+    new schema of STARCAL_TEST_DATABASE_URL from :func:`starcal.db.scratch.scratch_database`,
+    unique per server, so xdist workers never share one; dropped after). ``starcal serve``
+    migrates it at start as in production; ``GET /api/v1/health`` must then name ``engine``."""
+    if engine == "postgresql" and (problem := postgres_problem()):
+        pytest.fail(f"{problem}; set STARCAL_TEST_DATABASE_URL (the PostgreSQL e2e tests are required)")
+    database = nullcontext() if engine == "sqlite" else scratch_database(engine, data_dir)
+    with database as url:
+        srv = Server(data_dir, database_url=url)
+        srv.start()
+        try:
+            health = httpx.get(f"{srv.url}/api/v1/health", timeout=10).json()
+            assert health["database"] == engine and health["database_ok"], health
+            yield srv
+        finally:
+            srv.stop()
 
 
 def wait_js(page, expression: str, timeout: float = 20_000) -> None:

@@ -22,6 +22,7 @@ def _get(api_client, path: str) -> dict:
     return r.json()
 
 
+@pytest.mark.both_engines
 def test_admin_creates_every_register_record_and_the_api_returns_it(new_context, api_client, make_user,
                                                                       server_url, test_output):
     tag = uuid.uuid4().hex[:6]

@@ -40,6 +40,7 @@ FORGET_SYNCED = """async () => {
 }"""
 
 
+@pytest.mark.both_engines
 def test_offline_reload_and_restart_store_each_sighting_once(new_context, server, api_client):
     ctx = new_context()
     page = ctx.new_page()
@@ -96,6 +97,8 @@ def test_offline_reload_and_restart_store_each_sighting_once(new_context, server
     assert page.evaluate(FORGET_SYNCED) == 0
     again = api_client.get(f"/api/v1/sessions/{session_id}/sightings").json()
     assert sorted(s["id"] for s in again) == sorted(s["id"] for s in stored)
+    # and in the server's own database (SQLite file or PostgreSQL schema), read directly
+    assert server.scalar("SELECT count(*) FROM sightings WHERE session_id = :sid", sid=session_id) == 7
 
 
 def test_session_started_offline_is_created_once_when_the_server_is_back(new_context, api_client):

@@ -31,8 +31,9 @@ def _status(page) -> str:
     return page.get_attribute("#session-status", "data-status")
 
 
+@pytest.mark.both_engines
 def test_submit_return_fix_resubmit_with_own_plans_and_offline_start(new_context, make_user, api_token,
-                                                                     server_url, test_output):
+                                                                     server_url, server, test_output):
     observer, password = make_user("observer")
     supervisor = make_user("supervisor")
     ctx = new_context(viewport=LANDSCAPE)
@@ -120,6 +121,7 @@ def test_submit_return_fix_resubmit_with_own_plans_and_offline_start(new_context
     page.wait_for_selector("#session-status[data-status=submitted]")
     body = httpx.get(f"{server_url}/api/v1/sessions/{sid}", headers=obs_h).json()
     assert body["status"] == "submitted" and body["n_sightings"] == 5
+    assert server.scalar("SELECT review_comment FROM sessions WHERE id = :sid", sid=sid) == COMMENT
 
     # withdraw to change it: a draft again
     page.click("#withdraw-session")

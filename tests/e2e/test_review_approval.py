@@ -39,7 +39,8 @@ def test_observer_cannot_approve(new_context, seeded, server_url, api_token, tes
     assert httpx.get(f"{server_url}/api/v1/sessions/{sid}", headers=h).json()["status"] == "submitted"
 
 
-def test_supervisor_approves_with_comment(new_context, seeded, server_url, api_token, test_output):
+@pytest.mark.both_engines
+def test_supervisor_approves_with_comment(new_context, seeded, server, server_url, api_token, test_output):
     sid = seeded.pending_sessions[0]
     h = _h(api_token, seeded.supervisor)
     r = httpx.post(f"{server_url}/api/v1/review/sessions/{sid}/decision",
@@ -78,3 +79,6 @@ def test_supervisor_approves_with_comment(new_context, seeded, server_url, api_t
     assert pinned["approved_reduction_version"] == 1 and len(pinned["approved_report_sha256"]) == 64
     assert page2.locator("#approved-sha256").inner_text() == pinned["approved_report_sha256"]
     assert page2.locator("#approved-record").inner_text().startswith("v1")
+    # stored so in the server's own database (SQLite file or PostgreSQL schema), read directly
+    stored = "SELECT approved_report_sha256 FROM sessions WHERE id = :sid AND status = 'approved'"
+    assert server.scalar(stored, sid=sid) == pinned["approved_report_sha256"]

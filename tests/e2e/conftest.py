@@ -7,6 +7,7 @@
   latter ``server`` (and every fixture on it) is ``pg_server``: ``starcal serve`` on a fresh
   PostgreSQL schema (STARCAL_TEST_DATABASE_URL), migrated at start, started only when a test
   needs it, dropped at the end; one per xdist worker. Unreachable PostgreSQL fails, never skips.
+  STARCAL_E2E_ENGINE=postgresql runs every other test on it as well (by hand).
 - ``api_token(username, password)`` / ``admin_token``: bearer tokens; ``api_client``: an httpx
   client on the server signed in as admin; ``make_user(role)``: a fresh account and password.
 - ``browser``: Chromium (/usr/bin/chromium, headless) for the whole session; ``new_context``
@@ -18,6 +19,7 @@ Chromium is required: a missing browser fails the tests (in CI and locally), nev
 
 from __future__ import annotations
 
+import os
 import shutil
 import uuid
 from contextlib import ExitStack
@@ -45,9 +47,10 @@ def servers(tmp_path_factory):
 
 @pytest.fixture(scope="session")
 def server(request, servers) -> Server:
-    """The SQLite server; in the ``[postgresql]`` run of a ``both_engines`` test, the PostgreSQL one
-    (and so are ``server_url``, ``api_client``, ``make_user``, ... built on it)."""
-    return servers(getattr(request, "param", "sqlite"))
+    """The SQLite server (STARCAL_E2E_ENGINE=postgresql: the PostgreSQL one); in the
+    ``[postgresql]`` run of a ``both_engines`` test, the PostgreSQL one (and so are
+    ``server_url``, ``api_client``, ``make_user``, ... built on it)."""
+    return servers(getattr(request, "param", os.environ.get("STARCAL_E2E_ENGINE") or "sqlite"))
 
 
 @pytest.fixture(scope="session")

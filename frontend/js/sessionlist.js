@@ -76,7 +76,12 @@ export async function refreshSessionList(onOpen) {
       };
     }),
     (r) => [r.current ? "current" : "", r.s.status === "returned" ? "flag" : ""].filter(Boolean).join(" "));
-  for (const tr of $("#sessions-table").querySelectorAll("tbody tr")) tr.setAttribute("data-row", "session");
+  const heads = [...$("#sessions-table").querySelectorAll("thead th")].map((th) => th.textContent);
+  for (const tr of $("#sessions-table").querySelectorAll("tbody tr")) {
+    tr.setAttribute("data-row", "session");
+    // each cell names its column: a phone shows a row as a card (css/field.css), the header hidden
+    tr.querySelectorAll("td").forEach((td, i) => td.setAttribute("data-label", heads[i] || ""));
+  }
   const current = rows.find((s) => s.id === state.session?.id);
   if (current) rememberServerSession(current);
 }

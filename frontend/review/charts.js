@@ -280,10 +280,50 @@ export function changeChart(changes, title) {
   };
 }
 
+/** Narrower than this (CSS px), a chart's toolbar would sit over a centred title (a phone). */
+const NARROW_PX = 600;
+/** Below the toolbar's row at the top right (its buttons are 44 px touch targets, review.css). */
+const TOOLBAR_PX = 56;
+const TITLE_PX = 14;
+
+/** A title broken into lines (plotly's <br>) of at most ``width`` px at TITLE_PX: at spaces,
+ *  or anywhere in text without them (简体中文). @param {string} text @param {number} width */
+export function wrapTitle(text, width) {
+  const perLine = Math.max(8, Math.floor(width / (TITLE_PX * 0.62)));
+  const wide = (ch) => (/[\u2e80-\u9fff\uff00-\uffef]/.test(ch) ? 1.65 : 1);
+  const len = (str) => [...str].reduce((n, ch) => n + wide(ch), 0);
+  const lines = [];
+  let line = "";
+  for (const word of text.split(/(?<= )/)) {
+    if (line && len(line + word) > perLine) { lines.push(line.trimEnd()); line = ""; }
+    for (const ch of word) {
+      if (len(line + ch) > perLine && ch !== " ") { lines.push(line.trimEnd()); line = ""; }
+      line += ch;
+    }
+  }
+  if (line.trim()) lines.push(line.trimEnd());
+  return lines.join("<br>");
+}
+
+/** On a narrow chart the title goes below the toolbar's row, left, wrapped to the width,
+ *  instead of under the toolbar. @param {HTMLElement} div @param {any} lay @param {boolean} staticPlot */
+function titleClearOfToolbar(div, lay, staticPlot) {
+  const text = lay.title?.text;
+  if (staticPlot || !text || div.clientWidth >= NARROW_PX) return lay;
+  const wrapped = wrapTitle(text, div.clientWidth - 16);
+  const lines = wrapped.split("<br>").length;
+  const margin = lay.margin || {};
+  const below = TOOLBAR_PX + (lines - 1) * 12; // plotly lifts a title's first lines as it grows
+  return { ...lay, margin: { ...margin, t: below + lines * (TITLE_PX + 6) + 8 },
+    title: { ...lay.title, text: wrapped, x: 0, xref: "container", xanchor: "left", y: 1, yref: "container",
+      yanchor: "top", pad: { t: below, l: 8 }, font: { size: TITLE_PX } } };
+}
+
 /** Draw a figure into a div (Plotly from /vendor/plotly-basic.min.js). */
 export async function draw(div, fig, { staticPlot = false } = {}) {
   const Plotly = window.Plotly;
-  await Plotly.newPlot(div, fig.data, fig.layout, { responsive: !staticPlot, staticPlot, displaylogo: false, ...plotlyLocale() });
+  await Plotly.newPlot(div, fig.data, titleClearOfToolbar(div, fig.layout, staticPlot),
+    { responsive: !staticPlot, staticPlot, displaylogo: false, ...plotlyLocale() });
   return div;
 }
 

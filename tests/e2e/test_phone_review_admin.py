@@ -70,8 +70,8 @@ def test_phone_review_dashboard_session_report_and_offline(new_context, seeded, 
     sign_in(page, f"/review/session.html?id={seeded.ea_sessions[0]}", seeded.supervisor)
     page.wait_for_selector("#chart-ea-stars .main-svg")
     _page(page, test_output, "review-session-equal-altitude", look, "#chart-ea-stars", "#checks-table")
-    # a session waiting for review: the decision form, within reach
-    sign_in(page, f"/review/session.html?id={seeded.pending_sessions[0]}", seeded.supervisor)
+    # a session waiting for review (one no test decides): the decision form, within reach
+    sign_in(page, f"/review/session.html?id={seeded.pending_sessions[1]}", seeded.supervisor)
     page.wait_for_selector(".js-plotly-plot")
     page.wait_for_selector("#decision #approve:enabled")
     _page(page, test_output, "review-session-pending", look, "#decision", "#approve")

@@ -487,6 +487,39 @@ MESSAGES: dict[str, str] = {
         "{field} cannot be cleared: send a value, or leave the field out to keep it unchanged"
     ),
     "registers.serial_exists": "an instrument with serial {serial!r} exists",
+    "registers.site_in_use": (
+        "site {name!r} is used by {sessions} session(s) and {base_points} base point(s): it cannot be "
+        "deleted while they refer to it; keep it, or first give those records another site"
+    ),
+    "registers.base_point_in_use": (
+        "base point {name!r} is used by {sessions} session(s) and {campaigns} campaign(s): it cannot be "
+        "deleted while they refer to it; keep it, or first give those records another base point"
+    ),
+    "registers.instrument_in_use": (
+        "instrument {name!r} is used by {sessions} session(s), {campaigns} campaign(s) and "
+        "{pointing_models} pointing model(s): it cannot be deleted while they refer to it; keep it (its "
+        "history is kept with it)"
+    ),
+    "registers.campaign_in_use": (
+        "campaign {name!r} has {sessions} session(s): it cannot be deleted while they belong to it; keep it, "
+        "or first take those sessions out of it"
+    ),
+    "registers.catalog_in_use": (
+        "catalog {name!r} is used by {sessions} session(s) with {reductions} reduction(s): it cannot be "
+        "deleted, their reductions need its stars; keep it"
+    ),
+    "registers.catalog_builtin": (
+        "catalog {name!r} is the built-in Hipparcos-2 catalog: it cannot be deleted; to stop new sessions "
+        "using it, make another catalog the default"
+    ),
+    "registers.catalog_default": (
+        "catalog {name!r} is the default new sessions get: make another catalog the default first, then "
+        "delete this one"
+    ),
+    "registers.catalog_default_off": (
+        "catalog {name!r} is the default: to change that, make another catalog the default (is_default: true "
+        "on that one)"
+    ),
     "request.duplicate_key": "the key {key!r} is given twice in one JSON object: send each field once",
     "request.finite_number": "must be a finite number (NaN and Infinity are not accepted)",
     "request.invalid": "{error}",

@@ -37,6 +37,7 @@ DYNAMIC_CODES = {
     ("api/body.py", "found[1]"),            # schemas.text_problem(): a literal code
     ("services/registers.py", "bad[1]"),    # the same
     ("services/registers.py", "_ONE_COMPONENT"),
+    ("services/registers.py", "code"),      # _DELETABLE: literal codes
     ("services/sessions.py", "FROZEN_MESSAGE"),
     ("api/errors.py", "str(ctx.get('code'))"),  # the storable check's code, from text_problem()
     ("astro/catalog.py", "msg['code']"),    # catalog_checks.astrometry_problems(): message_of()

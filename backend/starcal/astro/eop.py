@@ -72,6 +72,40 @@ class EopTable:
         pred = self.table.meta.get("predictive_mjd")
         return float(pred) if pred is not None else self.mjd_range[1]
 
+    @property
+    def coverage(self) -> str:
+        """``"measured until …, predicted from …"`` (:func:`measured_and_predicted`)."""
+        return coverage_text(*measured_and_predicted(self.table))
+
+
+def measured_and_predicted(table) -> tuple[float | None, float | None]:
+    """``(measured_until_mjd, predicted_from_mjd)`` of a parsed IERS table.
+
+    Measured: UT1−UTC and polar motion both flagged ``I`` (IERS Bulletin A, readme.finals2000A
+    columns 17 and 58) or given by Bulletin B (astropy's combined flag ``B``); predicted:
+    either flagged ``P``. A table without flags (IERS B) is measured throughout: no predicted
+    day. None where no row is of that kind.
+    """
+    mjd = np.asarray(table["MJD"].to_value(u.d), dtype=float)
+    if "UT1Flag" not in table.colnames or "PolPMFlag" not in table.colnames:
+        return (float(mjd[-1]) if mjd.size else None), None
+    ut1 = np.char.strip(np.asarray(table["UT1Flag"], dtype=str))
+    pm = np.char.strip(np.asarray(table["PolPMFlag"], dtype=str))
+    predicted = (ut1 == "P") | (pm == "P")
+    measured = np.isin(ut1, ("I", "B")) & np.isin(pm, ("I", "B"))
+    until = float(mjd[measured].max()) if np.any(measured) else None
+    since = float(mjd[predicted].min()) if np.any(predicted) else None
+    return until, since
+
+
+def coverage_text(measured_until_mjd: float | None, predicted_from_mjd: float | None) -> str:
+    """How a description states the split: ``measured until 2026-03-01, predicted from 2026-03-02``."""
+    parts = [f"measured until {_mjd_iso(measured_until_mjd)}" if measured_until_mjd is not None
+             else "nothing measured"]
+    if predicted_from_mjd is not None:
+        parts.append(f"predicted from {_mjd_iso(predicted_from_mjd)}")
+    return ", ".join(parts)
+
 
 @dataclass
 class EarthOrientation:
@@ -136,7 +170,7 @@ def _bundled() -> EopTable:
         lo, hi = t.mjd_range
         desc = (
             f"bundled IERS finals2000A (astropy-iers-data {astropy_iers_data.__version__}), "
-            f"{_mjd_iso(lo)} to {_mjd_iso(hi)}, predictions after {_mjd_iso(t.last_measured_mjd)}"
+            f"{_mjd_iso(lo)} to {_mjd_iso(hi)}, {t.coverage}"
         )
         _BUNDLED = EopTable(table, "bundled", desc)
     return _BUNDLED
@@ -182,8 +216,7 @@ def user_table(eop_dir: Path | None) -> EopTable | None:
     lo, hi = t.mjd_range
     desc = (
         f"user IERS file {meta.get('original_name', USER_FILE_NAME)} (loaded "
-        f"{meta.get('loaded_utc', '?')}), {_mjd_iso(lo)} to {_mjd_iso(hi)}, "
-        f"predictions after {_mjd_iso(t.last_measured_mjd)}"
+        f"{meta.get('loaded_utc', '?')}), {_mjd_iso(lo)} to {_mjd_iso(hi)}, {t.coverage}"
     )
     t = EopTable(table, "user", desc)
     _USER_CACHE[str(path)] = (mtime, t)

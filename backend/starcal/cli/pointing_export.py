@@ -69,7 +69,8 @@ def from_database(session_id: int) -> str:
                 raise InputError.of("pointing_export.no_session", "SESSION", session_id=session_id)
             raw = sessions.session_document(db, s, sightings.list_sightings(db, s.id))
             row = db.get(m.StarCatalog, s.catalog_id) if s.catalog_id is not None else None
-            catalog = catalogs.catalog_from_db(db, row.id) if row is not None and not row.is_default else None
+            stored = row is not None and not catalogs.is_builtin(row)  # the built-in one: the bundled copy
+            catalog = catalogs.catalog_from_db(db, row.id) if row is not None and stored else None
             if catalog is None and settings.catalog_max_mag != 6.5:
                 catalog = default_catalog(settings.catalog_max_mag)
             upload = eop_store.active_upload(db)

@@ -98,6 +98,11 @@ def update(db: Session, actor: Actor | None, obj: Row, changes: dict[str, Any],
     return obj
 
 
+def delete(db: Session, actor: Actor | None, obj: Row) -> m.AuditEntry:
+    """Audit the deletion of ``obj`` (before: its columns) before the caller deletes it."""
+    return audit(db, actor, "delete", obj, before=snapshot(obj))
+
+
 def session_trail(db: Session, session_id: int) -> Sequence[m.AuditEntry]:
     """Audit entries of a session, its sightings and its reductions, oldest first."""
     from sqlalchemy import and_, or_

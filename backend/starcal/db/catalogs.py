@@ -20,10 +20,38 @@ if TYPE_CHECKING:
     from ..astro.catalog import Catalog
 
 DEFAULT_CATALOG_NAME = "hipparcos2"
+#: the ``source_format`` of the built-in Hipparcos-2 catalog (loaded at first start; imports are
+#: ``csv`` or ``os-bsc``): reductions use the bundled copy for it, it is never deleted
+BUILTIN_FORMAT = "hipparcos2"
 
 
 def default_catalog_row(db: Session) -> m.StarCatalog | None:
-    return db.scalar(select(m.StarCatalog).where(m.StarCatalog.is_default.is_(True)))
+    """The catalog new sessions get when they name none (``is_default``: at most one row)."""
+    return db.scalar(select(m.StarCatalog).where(m.StarCatalog.is_default.is_(True))
+                     .order_by(m.StarCatalog.id).limit(1))
+
+
+def is_builtin(row: m.StarCatalog) -> bool:
+    return row.source_format == BUILTIN_FORMAT
+
+
+def builtin_catalog_row(db: Session) -> m.StarCatalog | None:
+    return db.scalar(select(m.StarCatalog).where(m.StarCatalog.source_format == BUILTIN_FORMAT)
+                     .order_by(m.StarCatalog.id).limit(1))
+
+
+def make_default(db: Session, actor: Actor | None, row: m.StarCatalog) -> None:
+    """Make ``row`` the one default catalog: every catalog row is locked first (in id order,
+    ``SELECT … FOR UPDATE`` on PostgreSQL; SQLite's ``BEGIN IMMEDIATE`` already serialises
+    writers), so two concurrent switches leave exactly one default; each change is audited."""
+    from .audit import update
+
+    locked = (select(m.StarCatalog).order_by(m.StarCatalog.id).with_for_update()
+              .execution_options(populate_existing=True))  # the values as they are once locked
+    for other in db.scalars(locked).all():
+        want = other.id == row.id
+        if other.is_default != want:
+            update(db, actor, other, {"is_default": want})
 
 
 def store_catalog(db: Session, actor: Actor | None, cat: Catalog, name: str, source_format: str,
@@ -56,14 +84,15 @@ def store_catalog(db: Session, actor: Actor | None, cat: Catalog, name: str, sou
 
 
 def ensure_default_catalog(db: Session, max_mag: float) -> m.StarCatalog:
-    """Load the default Hipparcos-2 catalog into the database once (first start)."""
-    row = default_catalog_row(db)
+    """Load the built-in Hipparcos-2 catalog into the database once (first start); it is the
+    default unless another catalog is."""
+    row = builtin_catalog_row(db)
     if row is not None:
         return row
     from ..astro.stars import default_catalog
 
-    return store_catalog(db, None, default_catalog(max_mag), DEFAULT_CATALOG_NAME, "hipparcos2",
-                         is_default=True)
+    return store_catalog(db, None, default_catalog(max_mag), DEFAULT_CATALOG_NAME, BUILTIN_FORMAT,
+                         is_default=default_catalog_row(db) is None)
 
 
 def catalog_from_db(db: Session, catalog_id: int) -> Catalog:

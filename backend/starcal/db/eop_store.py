@@ -15,6 +15,7 @@ import json
 import os
 import tempfile
 from collections.abc import Sequence
+from dataclasses import dataclass
 from pathlib import Path
 
 from sqlalchemy import select
@@ -36,38 +37,51 @@ def active_upload(db: Session) -> m.EopUpload | None:
                      .order_by(E.activated_at.desc(), E.id.desc()).limit(1))
 
 
-def checked(filename: str, content: str, field: str = "content") -> tuple[EopFileSummary, str]:
-    """Refuse a text astropy cannot read or that is implausible (the line named); else its
-    summary and description."""
-    from astropy.time import Time
+@dataclass(frozen=True)
+class CheckedFile:
+    """A plausible IERS text: its summary, description and measured / predicted split."""
 
-    from ..astro.eop import read_iers_file
+    summary: EopFileSummary
+    description: str
+    measured_until_mjd: float | None
+    predicted_from_mjd: float | None
+
+
+def checked(filename: str, content: str, field: str = "content") -> CheckedFile:
+    """Refuse a text astropy cannot read or that is implausible (the line named); else what it
+    holds, the measured / predicted split as astropy reads it (:func:`measured_and_predicted`)."""
+    from ..astro.eop import coverage_text, measured_and_predicted, read_iers_file
 
     summary = check_finals(content, field)
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "finals2000A.data"
         path.write_text(content, encoding="utf-8")
         try:
-            read_iers_file(path)
+            table = read_iers_file(path)
         except InputError as exc:
             p = exc.problems[0]  # the temporary file's path → the uploaded file's name
             raise InputError.of(p.code, field, **{k: v.replace(str(path), filename) if isinstance(v,
                                                                                                   str) else v
                                                   for k, v in p.params.items()}) from None
+    until, since = measured_and_predicted(table)
+    description = (f"IERS file {filename}: {summary.n_rows} rows, {_iso(summary.mjd_first)} to "
+                   f"{_iso(summary.mjd_last)}, {coverage_text(until, since)}")
+    return CheckedFile(summary, description, until, since)
 
-    def iso(mjd: float | None) -> str:
-        return "-" if mjd is None else Time(mjd, format="mjd", scale="utc").strftime("%Y-%m-%d")
 
-    description = (f"IERS file {filename}: {summary.n_rows} rows, {iso(summary.mjd_first)} to "
-                   f"{iso(summary.mjd_last)}, UT1-UTC measured to {iso(summary.last_measured_mjd)}")
-    return summary, description
+def _iso(mjd: float | None) -> str:
+    from astropy.time import Time
+
+    return "-" if mjd is None else Time(mjd, format="mjd", scale="utc").strftime("%Y-%m-%d")
 
 
 def receive(db: Session, actor: Actor | None, filename: str, content: str,
             field: str = "content") -> m.EopUpload:
     """Check an IERS text (:func:`checked`) and store it as the upload in use."""
-    summary, description = checked(filename, content, field)
-    return store_upload(db, actor, filename, content, description, summary.mjd_first, summary.mjd_last)
+    c = checked(filename, content, field)
+    return store_upload(db, actor, filename, content, c.description, c.summary.mjd_first,
+                        c.summary.mjd_last, measured_until_mjd=c.measured_until_mjd,
+                        predicted_from_mjd=c.predicted_from_mjd)
 
 
 def upload_ref(row: m.EopUpload | None) -> dict | None:
@@ -78,12 +92,14 @@ def upload_ref(row: m.EopUpload | None) -> dict | None:
 
 
 def store_upload(db: Session, actor: Actor | None, filename: str, content: str, description: str,
-                 mjd_first: float, mjd_last: float) -> m.EopUpload:
+                 mjd_first: float, mjd_last: float, *, measured_until_mjd: float | None = None,
+                 predicted_from_mjd: float | None = None) -> m.EopUpload:
     """Store a checked IERS text and make it the one in use (audited)."""
     now = utcnow()
     row = m.EopUpload(filename=filename, sha256=hashlib.sha256(content.encode("utf-8")).hexdigest(),
                       content=content, description=description, mjd_first=mjd_first,
-                      mjd_last=mjd_last, uploaded_by_id=getattr(actor, "user_id", None),
+                      mjd_last=mjd_last, measured_until_mjd=measured_until_mjd,
+                      predicted_from_mjd=predicted_from_mjd, uploaded_by_id=getattr(actor, "user_id", None),
                       created_at=now, activated_at=now)
     db.add(row)
     db.flush()

@@ -29,6 +29,9 @@ from sqlalchemy import (
     String,
     Text,
     UniqueConstraint,
+    event,
+    func,
+    select,
 )
 from sqlalchemy.orm import Mapped, mapped_column, relationship, validates
 
@@ -189,6 +192,10 @@ class EopUpload(Base):
     description: Mapped[str] = mapped_column(Text, default="")
     mjd_first: Mapped[float] = mapped_column(Double)
     mjd_last: Mapped[float] = mapped_column(Double)
+    #: the last day with measured UT1−UTC and polar motion, the first with a predicted one
+    #: (astro/eop.measured_and_predicted; null: none of that kind, or not readable at migration 0009)
+    measured_until_mjd: Mapped[float | None] = mapped_column(Double)
+    predicted_from_mjd: Mapped[float | None] = mapped_column(Double)
     uploaded_by_id: Mapped[int | None] = mapped_column(ForeignKey("users.id"))
     created_at: Mapped[datetime] = mapped_column(UTCDateTime, default=utcnow)
     #: the upload activated last is the one every reduction uses (db/eop_store.py)
@@ -357,3 +364,25 @@ class AuditEntry(Base):
     entity_id: Mapped[int | None] = mapped_column(Integer)
     before: Mapped[dict[str, Any] | None] = mapped_column(JSON)
     after: Mapped[dict[str, Any] | None] = mapped_column(JSON)
+
+
+@event.listens_for(Site, "before_insert")
+@event.listens_for(BasePoint, "before_insert")
+@event.listens_for(Instrument, "before_insert")
+@event.listens_for(Campaign, "before_insert")
+@event.listens_for(StarCatalog, "before_insert")
+def _never_reuse_a_deleted_id(mapper: Any, connection: Any, target: Any) -> None:
+    """A deleted register row's id is never given again (PostgreSQL's sequences never do).
+
+    SQLite gives a new row the largest rowid + 1, so deleting the newest row would hand its id
+    to the next one: a field device's cached id, or the audit trail, would then name another
+    record. The audit log keeps every deleted id (``action = 'delete'``); the new row is
+    numbered past them. ``BEGIN IMMEDIATE`` serialises SQLite's writers, so this cannot race.
+    """
+    if target.id is not None or connection.dialect.name != "sqlite":
+        return
+    table = mapper.local_table
+    deleted = connection.scalar(select(func.max(AuditEntry.entity_id)).where(
+        AuditEntry.entity == table.name, AuditEntry.action == "delete"))
+    if deleted is not None:
+        target.id = max(connection.scalar(select(func.max(table.c.id))) or 0, deleted) + 1

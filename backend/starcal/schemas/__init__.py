@@ -35,6 +35,7 @@ from .registers import (  # noqa: F401
     CampaignPatch,
     CatalogImport,
     CatalogOut,
+    CatalogPatch,
     EopUploadIn,
     EopUploadOut,
     InstrumentIn,

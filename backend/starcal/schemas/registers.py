@@ -243,6 +243,15 @@ class CatalogImport(Strict):
     description: str = Field(default="", max_length=2000)
 
 
+class CatalogPatch(Strict):
+    """Changed fields; ``is_default: true`` makes this the one default catalog (the others stop
+    being it in the same transaction)."""
+
+    name: str | None = Field(default=None, min_length=1, max_length=100, pattern=r"^[A-Za-z0-9_.-]+$")
+    description: str | None = Field(default=None, max_length=2000, description="null clears it")
+    is_default: bool | None = Field(default=None, description="true: the catalog new sessions use")
+
+
 class StarOut(Out):
     id: int
     catalog_id: int
@@ -281,6 +290,11 @@ class EopUploadOut(Out):
     description: str
     mjd_first: float
     mjd_last: float
+    measured_until_mjd: float | None = Field(
+        default=None, description="The last day (MJD, UTC) with measured UT1-UTC and polar motion (IERS "
+        "flag I, or Bulletin B); null: none")
+    predicted_from_mjd: float | None = Field(
+        default=None, description="The first day (MJD, UTC) with a predicted value (IERS flag P); null: none")
     uploaded_by_id: int | None
     created_at: datetime
     activated_at: datetime | None = None

@@ -42,7 +42,8 @@ class ApiReductionContext(ReductionContext):
 
 def reduction_context(state: AppState, db: Session, catalog_id: int | None,
                       with_eop: bool = True) -> ReductionContext:
-    """Context for a reduction: the EOP upload in use, and the catalog (default: Hipparcos-2).
+    """Context for a reduction: the EOP upload in use, and the catalog (the built-in Hipparcos-2
+    one, or none named: the bundled copy).
 
     ``with_eop`` False: the catalog only (resolving targets at ingest needs no EOP)."""
     settings = state.settings
@@ -50,7 +51,7 @@ def reduction_context(state: AppState, db: Session, catalog_id: int | None,
     defaults = state.__dict__.setdefault("default_catalog_ids", set())
     if catalog_id is not None and catalog_id not in defaults:
         row = catalogs.get_catalog(db, catalog_id)
-        if row is not None and row.is_default:
+        if row is not None and catalogs.is_builtin(row):  # the bundled copy serves it
             defaults.add(row.id)
         elif row is not None:
             cache = state.__dict__.setdefault("catalog_cache", {})

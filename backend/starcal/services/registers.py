@@ -64,6 +64,39 @@ def update(db: Session, who: Caller, row: audit_log.Row, values: dict[str, Any])
     return row
 
 
+#: per register: the code of its "in use" refusal, how the API names it, and its name column
+_DELETABLE: dict[type, tuple[str, str, str]] = {
+    m.Site: ("registers.site_in_use", "site", "name"),
+    m.BasePoint: ("registers.base_point_in_use", "base point", "name"),
+    m.Instrument: ("registers.instrument_in_use", "instrument", "serial"),
+    m.Campaign: ("registers.campaign_in_use", "campaign", "name"),
+    m.StarCatalog: ("registers.catalog_in_use", "catalog", "name"),
+}
+
+
+def delete_register_row(db: Session, who: Caller, model: type[registers.Deletable], ident: int) -> None:
+    """Delete a register row nothing refers to (audited, one transaction).
+
+    Referred to (by a session, a campaign, a base point, a pointing model): 409 naming each
+    kind of referrer and how many; nothing is changed. A catalog is also refused while it is
+    the built-in one or the default.
+    """
+    code, what, name_column = _DELETABLE[model]
+    row = get_or_404(db, model, ident, what)
+    name = getattr(row, name_column)
+    if isinstance(row, m.StarCatalog):
+        if catalogs.is_builtin(row):
+            raise conflict("registers.catalog_builtin", "id", name=name)
+        if row.is_default:
+            raise conflict("registers.catalog_default", "id", name=name)
+    uses = registers.references(db, row)
+    if any(uses.values()):
+        raise conflict(code, "id", name=name, **uses)
+    audit_log.delete(db, who, row)
+    registers.delete_row(db, row)
+    commit(db)
+
+
 # --- sites and base points ------------------------------------------------------------------
 
 def create_site(db: Session, who: Caller, values: dict[str, Any]) -> m.Site:
@@ -173,6 +206,33 @@ def search_stars(db: Session, catalog_id: int, **query: Any) -> list[m.Star]:
     if bad:
         raise ApiError.of(422, bad[1], "q")
     return list(catalogs.search_stars(db, catalog_id, **query))
+
+
+def patch_catalog(db: Session, who: Caller, catalog_id: int, values: dict[str, Any]) -> m.StarCatalog:
+    """Rename, describe, or make the default (``is_default: true``; the one default before
+    stops being it, in the same transaction). ``is_default: false`` on the default is refused:
+    another catalog is made the default instead."""
+    row = get_or_404(db, m.StarCatalog, catalog_id, "catalog")
+    if values.get("is_default", True) is None or values.get("name", "") is None:
+        key = "is_default" if values.get("is_default", True) is None else "name"
+        raise ApiError.of(422, "registers.null_required", key, field=key)
+    make_default = values.pop("is_default", None)
+    if make_default is False and row.is_default:
+        raise conflict("registers.catalog_default_off", "is_default", name=row.name)
+    if "name" in values:
+        values["name"] = registry_name(values["name"])
+        for other_id, other in registers.names_with_ids(db, m.StarCatalog):
+            if other_id != row.id and registry_name(other) == values["name"]:
+                raise conflict("registers.catalog_exists", "name", other=other)
+    if "description" in values and values["description"] is None:
+        values["description"] = ""
+    changes = {k: v for k, v in values.items() if getattr(row, k) != v}
+    if changes:
+        audit_log.update(db, who, row, changes)
+    if make_default:
+        catalogs.make_default(db, who, row)
+    commit(db)
+    return row
 
 
 def import_catalog(db: Session, who: Caller, name: str, fmt: str, content: str,

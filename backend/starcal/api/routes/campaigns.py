@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Response
 
+from ...db import models as m
 from ...schemas import CampaignCreate, CampaignOut, CampaignPatch
 from ...services import registers as service
 from ..deps import CurrentUser, DbSession, Supervisor
@@ -31,3 +32,11 @@ def get_campaign(campaign_id: PathId, who: CurrentUser, db: DbSession) -> Campai
 @router.patch("/{campaign_id}", response_model=CampaignOut)
 def patch_campaign(campaign_id: PathId, body: CampaignPatch, who: Supervisor, db: DbSession) -> CampaignOut:
     return service.patch_campaign(db, who, campaign_id, body.model_dump(exclude_unset=True))
+
+
+@router.delete("/{campaign_id}", status_code=204, response_model=None,
+               responses={204: {"description": "Deleted"}})
+def delete_campaign(campaign_id: PathId, who: Supervisor, db: DbSession) -> Response:
+    """Delete a campaign no session belongs to (audited)."""
+    service.delete_register_row(db, who, m.Campaign, campaign_id)
+    return Response(status_code=204)

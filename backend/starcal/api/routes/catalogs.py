@@ -1,15 +1,16 @@
-"""Star catalogs: list, search stars (name, HIP, sky box), import CSV or OS-BSC."""
+"""Star catalogs: list, search stars (name, HIP, sky box), import CSV or OS-BSC, edit (the
+default among them), delete an unused one."""
 
 from __future__ import annotations
 
 from typing import Annotated
 
-from fastapi import APIRouter, Query
+from fastapi import APIRouter, Query, Response
 
 from ...db import catalogs
 from ...db import models as m
 from ...ranges import DECLINATION_DEG_RANGE
-from ...schemas import CatalogImport, CatalogOut, StarOut
+from ...schemas import CatalogImport, CatalogOut, CatalogPatch, StarOut
 from ...services import registers as service
 from ...services.common import get_or_404
 from ..deps import CurrentUser, DbSession, Supervisor
@@ -51,3 +52,18 @@ def search_stars(
 def import_catalog(body: CatalogImport, who: Supervisor, db: DbSession) -> m.StarCatalog:
     """Import a catalog file: the StarCal CSV or the OS-BSC fixed-width format."""
     return service.import_catalog(db, who, body.name, body.format, body.content, body.description)
+
+
+@router.patch("/{catalog_id}", response_model=CatalogOut)
+def patch_catalog(catalog_id: PathId, body: CatalogPatch, who: Supervisor, db: DbSession) -> m.StarCatalog:
+    """Rename or describe a catalog, or make it the default (exactly one is)."""
+    return service.patch_catalog(db, who, catalog_id, body.model_dump(exclude_unset=True))
+
+
+@router.delete("/{catalog_id}", status_code=204, response_model=None,
+               responses={204: {"description": "Deleted"}})
+def delete_catalog(catalog_id: PathId, who: Supervisor, db: DbSession) -> Response:
+    """Delete an imported catalog and its stars: not the built-in one, not the default, and
+    none a session uses (audited)."""
+    service.delete_register_row(db, who, m.StarCatalog, catalog_id)
+    return Response(status_code=204)

@@ -6,7 +6,7 @@ optional), against which the history judges each session "in specification".
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Response
 
 from ...db import models as m
 from ...db import registers
@@ -39,3 +39,11 @@ def get_instrument(instrument_id: PathId, who: CurrentUser, db: DbSession) -> m.
 def patch_instrument(instrument_id: PathId, body: InstrumentPatch, who: Supervisor,
                      db: DbSession) -> m.Instrument:
     return service.patch_instrument(db, who, instrument_id, body.model_dump(exclude_unset=True))
+
+
+@router.delete("/{instrument_id}", status_code=204, response_model=None,
+               responses={204: {"description": "Deleted"}})
+def delete_instrument(instrument_id: PathId, who: Supervisor, db: DbSession) -> Response:
+    """Delete an instrument no session, campaign or pointing model refers to (audited)."""
+    service.delete_register_row(db, who, m.Instrument, instrument_id)
+    return Response(status_code=204)

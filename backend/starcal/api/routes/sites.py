@@ -6,7 +6,7 @@ deflection of the vertical (ξ, η) that convert them; one component alone is re
 
 from __future__ import annotations
 
-from fastapi import APIRouter
+from fastapi import APIRouter, Response
 
 from ...db import models as m
 from ...db import registers
@@ -59,3 +59,19 @@ def get_base_point(base_point_id: PathId, who: CurrentUser, db: DbSession) -> m.
 def patch_base_point(base_point_id: PathId, body: BasePointPatch, who: Supervisor,
                      db: DbSession) -> m.BasePoint:
     return service.patch_base_point(db, who, base_point_id, body.model_dump(exclude_unset=True))
+
+
+@router.delete("/sites/{site_id}", status_code=204, response_model=None,
+               responses={204: {"description": "Deleted"}})
+def delete_site(site_id: PathId, who: Supervisor, db: DbSession) -> Response:
+    """Delete a site no session and no base point refers to (audited)."""
+    service.delete_register_row(db, who, m.Site, site_id)
+    return Response(status_code=204)
+
+
+@router.delete("/base-points/{base_point_id}", status_code=204, response_model=None,
+               responses={204: {"description": "Deleted"}})
+def delete_base_point(base_point_id: PathId, who: Supervisor, db: DbSession) -> Response:
+    """Delete a base point no session and no campaign refers to (audited)."""
+    service.delete_register_row(db, who, m.BasePoint, base_point_id)
+    return Response(status_code=204)

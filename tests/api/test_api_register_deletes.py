@@ -231,3 +231,26 @@ def test_rename_a_catalog(api):
     got = api.client.get(url, headers=sup).json()
     assert got["name"] == new and got["description"] == "" and got["is_default"] is False
     assert got["n_stars"] == 2
+
+
+def test_sessions_use_the_default_catalogs_own_stars(api):
+    """A catalog made the default is the one read (not the bundled Hipparcos copy): a star it
+    lacks is refused at ingest, one it holds is taken."""
+    sup = api.h("supervisor")
+    builtin = defaults(api)[0]
+    mine = catalog(api)  # Sirius and Polaris only
+    assert api.client.patch(f"/api/v1/catalogs/{mine['id']}", json={"is_default": True},
+                            headers=sup).status_code == 200
+    try:
+        s = session(api)
+        assert s["catalog_id"] == mine["id"]
+        url = f"/api/v1/sessions/{s['id']}/sightings"
+        reading = {"utc": "2024-03-01T20:00:00Z", "azimuth_deg": 120.0, "elevation_deg": 30.0}
+        obs = api.h("observer")
+        r = api.client.post(url, json=[{**reading, "target": "Vega", "client_id": "v"}], headers=obs)
+        assert r.status_code == 422, r.text
+        r = api.client.post(url, json=[{**reading, "target": "Sirius", "client_id": "s"}], headers=obs)
+        assert r.status_code in (200, 201), r.text
+    finally:
+        api.client.patch(f"/api/v1/catalogs/{builtin}", json={"is_default": True}, headers=sup)
+    assert defaults(api) == [builtin]

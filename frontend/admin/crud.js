@@ -1,12 +1,45 @@
-// One register (users, instruments, sites, base points, campaigns): its list, a "New" form and
-// an "Edit" form per row (PATCH). Which role may create and edit comes from the resource.
+// One register (users, instruments, sites, base points, campaigns): its list, a "New" form, an
+// "Edit" form per row (PATCH) and "Delete" (a second press confirms; a row still referred to is
+// refused by the server, whose message is shown at the row). Which role may do what comes from
+// the resource.
 import { api, el, t } from "../review/common.js";
 import { buildForm } from "./forms.js";
+import { problems } from "./servererrors.js";
 import { cell, put } from "./show.js";
 
 /**
+ * A "Delete" button: the first press arms it ("Delete now (cannot be undone)"), the second
+ * sends DELETE ``url``; a refusal (409: still referred to) is shown after it, in the page's
+ * language. ``done`` runs after the delete.
+ * @param {string} url @param {string|number} id @param {() => Promise<void>} done
+ */
+export function deleteButton(url, id, done) {
+  const b = el("button", { type: "button", class: "danger delete", dataset: { id: String(id) } }, t("admin.delete"));
+  b.addEventListener("click", async () => {
+    if (b.dataset.armed !== "1") {
+      b.dataset.armed = "1";
+      b.textContent = t("admin.confirm_delete");
+      return;
+    }
+    b.disabled = true;
+    for (const old of b.parentElement ? b.parentElement.querySelectorAll(".delete-refused") : []) old.remove();
+    try {
+      await api(url, { method: "DELETE" });
+      await done();
+    } catch (err) {
+      b.disabled = false;
+      b.dataset.armed = "0";
+      b.textContent = t("admin.delete");
+      b.after(el("span", { class: "error delete-refused", role: "alert", dataset: { id: String(id) } },
+        problems(err).map((p) => p.text).join(" ")));
+    }
+  });
+  return b;
+}
+
+/**
  * res: {key, path, title, columns: [name | {name, render}], specs: (ctx) => [...],
- *       canCreate(role), canEdit(role), validate?, intro?}
+ *       canCreate(role), canEdit(role), canDelete?(role), validate?, intro?}
  * ctx: {user, role, lists} (lists: the other registers, loaded once for the selects)
  */
 export async function renderRegister(section, res, ctx) {
@@ -15,6 +48,7 @@ export async function renderRegister(section, res, ctx) {
   const slot = el("div", { class: "form-slot", id: `slot-${res.key}` });
   const mayCreate = res.canCreate(ctx.role);
   const mayEdit = res.canEdit(ctx.role);
+  const mayDelete = Boolean(res.canDelete && res.canDelete(ctx.role));
 
   const open = (record) => {
     const mode = record ? "edit" : "create";
@@ -41,12 +75,20 @@ export async function renderRegister(section, res, ctx) {
   const columns = res.columns.map((c) => (typeof c === "string" ? { name: c } : c));
   const head = el("tr", {}, el("th", {}, t("admin.id")),
     columns.map((c) => el("th", {}, t(c.label || `admin.f.${c.name}`))),
-    mayEdit ? el("th", {}, t("admin.actions")) : null);
+    mayEdit || mayDelete ? el("th", {}, t("admin.actions")) : null);
   const body = rows.map((row) => el("tr", { dataset: { id: String(row.id) } },
     el("td", { class: "num" }, String(row.id)),
     columns.map((c) => el("td", { dataset: { field: c.name } }, c.render ? c.render(row, ctx) : cell(c.name, row[c.name], ctx))),
-    mayEdit ? el("td", {}, el("button", { type: "button", class: "secondary edit", dataset: { id: String(row.id) },
-      onclick: () => open(row) }, t("admin.edit"))) : null));
+    mayEdit || mayDelete ? el("td", { class: "row-actions" },
+      mayEdit ? el("button", { type: "button", class: "secondary edit", dataset: { id: String(row.id) },
+        onclick: () => open(row) }, t("admin.edit")) : null,
+      mayDelete ? " " : null,
+      mayDelete ? deleteButton(`${res.path}/${row.id}`, row.id, async () => {
+        await renderRegister(section, res, ctx);
+        const msg = document.getElementById(`status-${res.key}`);
+        msg.textContent = t("admin.deleted", { id: row.id });
+        msg.dataset.id = String(row.id);
+      }) : null) : null));
   put(section, 
     el("div", { class: "section-head" }, el("h2", {}, t(res.title)),
       mayCreate ? el("button", { type: "button", id: `new-${res.key}`, onclick: () => open(null) }, t("admin.new")) : null),

@@ -1,8 +1,11 @@
 // Star catalogs and IERS uploads: a file read in the browser and sent as text (the API takes
-// JSON {content, ...}), and the lists the server keeps. Uploading is a supervisor's; putting an
-// earlier IERS upload back in use is an admin's (POST /api/v1/eop/{id}/activate).
+// JSON {content, ...}), and the lists the server keeps. Uploading, making a catalog the default
+// (PATCH is_default) and deleting an unused one are a supervisor's; putting an earlier IERS
+// upload back in use is an admin's (POST /api/v1/eop/{id}/activate).
 import { api, el, t } from "../review/common.js";
+import { deleteButton } from "./crud.js";
 import { buildForm } from "./forms.js";
+import { problems } from "./servererrors.js";
 import { enumText, mjdDate, put, utc } from "./show.js";
 
 const MAX_BYTES = 5_000_000; // the server's body limit is 5 MiB, the JSON quoting included
@@ -58,22 +61,44 @@ export async function renderCatalogs(section, ctx) {
     });
     slot.replaceChildren(form);
   };
-  const body = rows.map((r) => el("tr", { dataset: { id: String(r.id) } },
+  const may = ctx.role !== "observer";
+  const done = async (key, r) => {
+    await renderCatalogs(section, ctx);
+    const msg = document.getElementById("status-catalogs");
+    msg.textContent = t(key, { name: r.name, id: r.id });
+    msg.dataset.id = String(r.id);
+  };
+  const makeDefault = (r) => {
+    const b = el("button", { type: "button", class: "secondary make-default", dataset: { id: String(r.id) } },
+      t("admin.catalogs.make_default"));
+    b.addEventListener("click", async () => {
+      b.disabled = true;
+      try {
+        await api(`/api/v1/catalogs/${r.id}`, { method: "PATCH", body: { is_default: true } });
+        await done("admin.catalogs.made_default", r);
+      } catch (err) {
+        b.disabled = false;
+        b.after(el("span", { class: "error", role: "alert" }, problems(err).map((p) => p.text).join(" ")));
+      }
+    });
+    return b;
+  };
+  // the built-in Hipparcos-2 catalog and the default one are never deleted (the server says so too)
+  const builtin = (r) => r.source_format === "hipparcos2";
+  const body = rows.map((r) => el("tr", { dataset: { id: String(r.id) }, class: r.is_default ? "active" : "" },
     el("td", { class: "num" }, String(r.id)), el("td", { dataset: { field: "name" } }, r.name),
-    el("td", { dataset: { field: "source_format" } }, enumText("format", r.source_format)),
+    el("td", { dataset: { field: "source_format" } }, enumText("format", r.source_format),
+      builtin(r) ? el("small", { class: "muted" }, ` (${t("admin.catalogs.builtin")})`) : null),
     el("td", { class: "num", dataset: { field: "n_stars" } }, String(r.n_stars)),
-    el("td", {}, t(r.is_default ? "admin.yes" : "admin.no")), el("td", {}, r.description || t("admin.not_set")),
-    el("td", {}, utc(r.created_at))));
-  put(section, head("admin.sec.catalogs", "new-catalogs", ctx.role !== "observer" ? open : null),
+    el("td", { dataset: { field: "is_default" } }, r.is_default ? el("span", { class: "status-badge approved" }, t("admin.yes")) : t("admin.no")),
+    el("td", {}, r.description || t("admin.not_set")),
+    el("td", {}, utc(r.created_at)),
+    may ? el("td", { class: "row-actions" }, r.is_default ? null : makeDefault(r), " ",
+      r.is_default || builtin(r) ? null : deleteButton(`/api/v1/catalogs/${r.id}`, r.id, () => done("admin.deleted", r))) : null));
+  put(section, head("admin.sec.catalogs", "new-catalogs", may ? open : null),
     el("p", { class: "muted" }, t("admin.catalogs.intro")), status, slot,
     table("list-catalogs", ["admin.id", "admin.f.name", "admin.f.format", "admin.f.n_stars", "admin.f.is_default",
-      "admin.f.description", "admin.created_at"], body));
-}
-
-/** "UT1-UTC measured to 2026-03-01" from the server's description, or null. */
-function measuredTo(description) {
-  const m = /measured to (\d{4}-\d{2}-\d{2}|-)/.exec(description || "");
-  return m && m[1] !== "-" ? m[1] : null;
+      "admin.f.description", "admin.created_at", ...(may ? ["admin.actions"] : [])], body));
 }
 
 function rowsOf(description) {
@@ -130,7 +155,8 @@ export async function renderEop(section, ctx) {
   const body = rows.map((r) => el("tr", { dataset: { id: String(r.id) }, class: r.active ? "active" : "" },
     el("td", { class: "num" }, String(r.id)), el("td", { dataset: { field: "filename" } }, r.filename),
     el("td", { dataset: { field: "coverage" } }, t("admin.eop.range", { from: mjdDate(r.mjd_first), to: mjdDate(r.mjd_last) }), " ", el("small", { class: "muted" }, rowsOf(r.description))),
-    el("td", { dataset: { field: "measured" } }, measuredTo(r.description) || t("admin.not_set")),
+    el("td", { dataset: { field: "measured_until" } }, mjdDate(r.measured_until_mjd)),
+    el("td", { dataset: { field: "predicted_from" } }, mjdDate(r.predicted_from_mjd)),
     el("td", {}, utc(r.created_at)), el("td", {}, utc(r.activated_at)),
     el("td", { dataset: { field: "active" } }, r.active ? el("span", { class: "status-badge approved" }, t("admin.eop.in_use")) : ""),
     el("td", { class: "sha" }, el("code", { title: r.sha256 }, r.sha256.slice(0, 12))),
@@ -140,6 +166,6 @@ export async function renderEop(section, ctx) {
     rows.some((r) => r.active) ? null : el("p", { class: "muted", id: "eop-none-active" }, t("admin.eop.none_active")),
     ctx.role === "admin" ? null : el("p", { class: "muted", id: "eop-admin-activates" }, t("admin.eop.admin_activates")),
     status, slot,
-    table("list-eop", ["admin.id", "admin.f.filename", "admin.f.coverage", "admin.f.measured", "admin.created_at",
+    table("list-eop", ["admin.id", "admin.f.filename", "admin.f.coverage", "admin.f.measured", "admin.f.predicted_from", "admin.created_at",
       "admin.f.activated_at", "admin.f.active_eop", "admin.f.sha256", "admin.actions"], body));
 }

@@ -1,6 +1,6 @@
 // The registers and their fields, with the limits the API enforces (backend/starcal/api/schemas.py)
-// and who may change them (api/routes/*.py): users are an admin's; instruments, sites (edit),
-// base points and campaigns a supervisor's.
+// and who may change them (api/routes/*.py): users are an admin's; instruments, sites (edit, delete),
+// base points and campaigns (edit, delete) a supervisor's.
 import { t } from "../review/common.js";
 import { enumText } from "./show.js";
 
@@ -38,6 +38,7 @@ export const INSTRUMENTS = {
     { name: "camera", render: (r) => (r.camera ? `${r.camera.rotation_deg}° · ${r.camera.plate_scale_arcsec_per_px ?? "—"}″/px` : t("admin.not_set")) },
     "arc_pointing_error_max_arcsec", "pe_rule_set", "pe_grade"],
   canCreate: (role) => atLeast(role, "supervisor"), canEdit: (role) => atLeast(role, "supervisor"),
+  canDelete: (role) => atLeast(role, "supervisor"),
   specs: (ctx) => [
     { name: "kind", type: "select", required: true, options: enumOptions("kind", KINDS), default: "theodolite" },
     { name: "serial", type: "text", required: true, maxLength: 100, only: "create" },
@@ -69,6 +70,7 @@ export const SITES = {
   key: "sites", path: "/api/v1/sites", title: "admin.sec.sites",
   columns: ["name", "latitude_deg", "longitude_deg", "height_m", "approximate", "notes"],
   canCreate: (role) => atLeast(role, "observer"), canEdit: (role) => atLeast(role, "supervisor"),
+  canDelete: (role) => atLeast(role, "supervisor"),
   specs: () => [
     { name: "name", type: "text", required: true, maxLength: 200 }, ...POSITION,
     { name: "approximate", type: "checkbox" },
@@ -81,6 +83,7 @@ export const BASE_POINTS = {
   columns: ["name", "site_id", "latitude_deg", "longitude_deg", "height_m", "coordinates",
     "deflection_xi_arcsec", "deflection_eta_arcsec", "source"],
   canCreate: (role) => atLeast(role, "supervisor"), canEdit: (role) => atLeast(role, "supervisor"),
+  canDelete: (role) => atLeast(role, "supervisor"),
   specs: (ctx) => [
     { name: "name", type: "text", required: true, maxLength: 200 },
     { name: "site_id", type: "select", cast: "int", nullable: true, options: refOptions(ctx, "sites", "name") },
@@ -103,6 +106,7 @@ export const CAMPAIGNS = {
   key: "campaigns", path: "/api/v1/campaigns", title: "admin.sec.campaigns",
   columns: ["name", "observer_id", "instrument_id", "base_point_id", "starts_on", "ends_on", "session_ids", "notes"],
   canCreate: (role) => atLeast(role, "supervisor"), canEdit: (role) => atLeast(role, "supervisor"),
+  canDelete: (role) => atLeast(role, "supervisor"),
   specs: (ctx) => [
     { name: "name", type: "text", required: true, maxLength: 200 },
     { name: "observer_id", type: "select", cast: "int", nullable: true, options: refOptions(ctx, "users", "username") },

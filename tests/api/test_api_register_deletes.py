@@ -68,7 +68,7 @@ def refused(api, url: str, code: str) -> dict:
     r = api.client.delete(url, headers=api.h("supervisor"))
     assert r.status_code == 409, r.text
     (problem,) = r.json()["detail"]
-    assert problem["code"] == code, problem
+    assert problem["code"] == code and problem["field"] is None, problem
     assert api.client.get(url, headers=api.h("supervisor")).json() == before
     return problem
 

@@ -10,6 +10,7 @@ import uuid
 import httpx
 import pytest
 from admin_ui import ADMIN, fill, open_admin, submit
+from astropy.time import Time
 from astropy.utils import iers
 from e2e_support import LANDSCAPE, wait_js
 
@@ -125,8 +126,14 @@ def test_an_iers_upload_and_an_activation_change_the_earth_orientation_in_use(ne
     assert row["filename"] == first.name and row["mjd_first"] == float(lines[0][7:15])
     tr = f"#list-eop tr[data-id='{ids[0]}']"
     assert page.inner_text(f"{tr} td[data-field='coverage']").startswith("1973-01-02 to ")
-    measured = page.inner_text(f"{tr} td[data-field='measured']")
-    assert measured in row["description"], (measured, row["description"])
+    # measured until / predicted from: the server's fields, as astropy reads the same file
+    table = iers.IERS_A.open(str(first))
+    p = table.meta["predictive_index"]
+    mjd = table["MJD"].value
+    until, since = (Time(mjd[i], format="mjd", scale="utc").strftime("%Y-%m-%d") for i in (p - 1, p))
+    assert (row["measured_until_mjd"], row["predicted_from_mjd"]) == (mjd[p - 1], mjd[p])
+    assert page.inner_text(f"{tr} td[data-field='measured_until']") == until
+    assert page.inner_text(f"{tr} td[data-field='predicted_from']") == since
     assert page.locator(f"#list-eop tr[data-id='{ids[1]}'] button.activate").count() == 0  # in use
     page.click(f"{tr} button.activate")
     page.wait_for_selector(f"{tr}.active")
@@ -134,6 +141,8 @@ def test_an_iers_upload_and_an_activation_change_the_earth_orientation_in_use(ne
     assert [u["id"] for u in state if u["active"]] == [ids[0]]
     assert page.get_attribute("#status-eop", "data-id") == str(ids[0])
     page.screenshot(path=str(test_output / "admin-eop-tablet.png"), full_page=True)
+    (test_output / "admin").mkdir(exist_ok=True)
+    page.screenshot(path=str(test_output / "admin" / "eop-measured-predicted.png"), full_page=True)
     # a file that is not an IERS table: the server's answer, at the file field
     junk = tmp_path / "junk.data"
     junk.write_text("not an IERS file\n")
@@ -143,3 +152,50 @@ def test_an_iers_upload_and_an_activation_change_the_earth_orientation_in_use(ne
     page.wait_for_selector("#form-eop[data-state='refused']")
     assert page.inner_text("#f-eop-content-err")
     assert [u["id"] for u in api_client.get("/api/v1/eop").json() if u["active"]] == [ids[0]]
+
+
+def test_make_a_catalog_the_default_and_delete_an_unused_one(new_context, api_client, make_user, tmp_path,
+                                                             test_output):
+    """"Make default" leaves exactly one default (new sessions get it); the built-in and the
+    default catalog have no Delete; an unused catalog is deleted; one a session uses is refused
+    with the server's message at its row."""
+    csv = "hip,name,ra_deg,dec_deg,mag\n11767,Polaris,37.95456067,89.26410897,1.97\n"
+    made = [api_client.post("/api/v1/catalogs", json={"name": f"keep_{uuid.uuid4().hex[:6]}", "format": "csv",
+                                                      "content": csv}).json() for _ in range(2)]
+    used, unused = made
+    r = api_client.post("/api/v1/sessions", json={"method": "arc_length", "catalog_id": used["id"]})
+    r.raise_for_status()
+    builtin = next(c for c in api_client.get("/api/v1/catalogs").json() if c["source_format"] == "hipparcos2")
+    default_before = [c["id"] for c in api_client.get("/api/v1/catalogs").json() if c["is_default"]]
+    page = new_context(viewport=LANDSCAPE).new_page()
+    open_admin(page, "catalogs", make_user("supervisor"))
+    try:
+        assert page.locator(f"#list-catalogs tr[data-id='{builtin['id']}'] button.delete").count() == 0
+        tr = f"#list-catalogs tr[data-id='{used['id']}']"
+        page.click(f"{tr} button.make-default")
+        page.wait_for_selector(f"{tr}.active")
+        assert page.inner_text("#status-catalogs").startswith(f"Catalog {used['name']} is the default now")
+        assert [c["id"] for c in api_client.get("/api/v1/catalogs").json() if c["is_default"]] == [used["id"]]
+        assert page.locator(f"{tr} button.delete, {tr} button.make-default").count() == 0
+        assert page.locator("#list-catalogs tr.active").count() == 1
+        new = api_client.post("/api/v1/sessions", json={"method": "arc_length"}).json()
+        assert new["catalog_id"] == used["id"]
+        (test_output / "admin").mkdir(exist_ok=True)
+        page.screenshot(path=str(test_output / "admin" / "catalogs-default.png"), full_page=True)
+        # back to the built-in one: the used catalog may now be asked to go, and is refused
+        page.click(f"#list-catalogs tr[data-id='{builtin['id']}'] button.make-default")
+        page.wait_for_selector(f"#list-catalogs tr[data-id='{builtin['id']}'].active")
+        page.click(f"{tr} button.delete")
+        page.click(f"{tr} button.delete")
+        page.wait_for_selector(f"{tr} .delete-refused")
+        msg = page.inner_text(f"{tr} .delete-refused")
+        assert msg.startswith(f"catalog '{used['name']}' is used by 2 session(s)"), msg
+        assert api_client.get(f"/api/v1/catalogs/{used['id']}").status_code == 200
+        tr = f"#list-catalogs tr[data-id='{unused['id']}']"
+        page.click(f"{tr} button.delete")
+        page.click(f"{tr} button.delete")
+        wait_js(page, f"document.querySelector(\"{tr}\") === null")
+        assert api_client.get(f"/api/v1/catalogs/{unused['id']}").status_code == 404
+    finally:  # the other tests' sessions get the default they had
+        for cat_id in default_before:
+            api_client.patch(f"/api/v1/catalogs/{cat_id}", json={"is_default": True}).raise_for_status()

@@ -220,3 +220,60 @@ def test_roles_an_observer_is_told_not_allowed_and_a_supervisor_sees_no_admin_on
     page.click("#new-keys")
     assert page.locator("#f-keys-user_id").count() == 0
     wait_js(page, "document.getElementById('form-keys') !== null")
+
+
+def test_delete_an_unused_record_and_see_why_a_used_one_is_not(new_context, make_user, api_client,
+                                                               test_output):
+    """Delete asks once more, then the row is gone (the API answers 404); a site a base point and
+    a session use is refused by the server, whose message (with the counts) shows at the row, in
+    English and in Chinese, and the site stays."""
+    tag = uuid.uuid4().hex[:6]
+    used = api_client.post("/api/v1/sites", json={"name": f"Xinglong {tag}", "latitude_deg": 40.39,
+                                                  "longitude_deg": 117.58}).json()
+    for path, body in (("/api/v1/base-points", {"name": f"XL-BP {tag}", "site_id": used["id"],
+                                                "latitude_deg": 40.39, "longitude_deg": 117.58}),
+                       ("/api/v1/sessions", {"method": "arc_length", "site_id": used["id"]})):
+        api_client.post(path, json=body).raise_for_status()
+    unused = api_client.post("/api/v1/sites", json={"name": f"Spare {tag}", "latitude_deg": 30.0,
+                                                    "longitude_deg": 120.0}).json()
+    out = test_output / "admin"
+    out.mkdir(exist_ok=True)
+    page = new_context(viewport=LANDSCAPE).new_page()
+    open_admin(page, "sites", make_user("supervisor"))
+    row = f"#list-sites tr[data-id='{unused['id']}']"
+    page.click(f"{row} button.delete")
+    assert page.inner_text(f"{row} button.delete") == "Delete now (cannot be undone)"
+    assert api_client.get(f"/api/v1/sites/{unused['id']}").status_code == 200  # one press deletes nothing
+    page.click(f"{row} button.delete")
+    wait_js(page, f"document.querySelector(\"{row}\") === null && "
+                  f"document.getElementById('status-sites')?.dataset.id === '{unused['id']}'")
+    assert page.inner_text("#status-sites") == f"Deleted #{unused['id']}."
+    assert api_client.get(f"/api/v1/sites/{unused['id']}").status_code == 404
+
+    row = f"#list-sites tr[data-id='{used['id']}']"
+    page.click(f"{row} button.delete")
+    page.click(f"{row} button.delete")
+    page.wait_for_selector(f"{row} .delete-refused")
+    msg = page.inner_text(f"{row} .delete-refused")
+    assert msg.startswith(f"site 'Xinglong {tag}' is used by 1 session(s) and 1 base point(s)"), msg
+    assert page.inner_text(f"{row} button.delete") == "Delete"  # disarmed again
+    assert api_client.get(f"/api/v1/sites/{used['id']}").json() == used
+    page.screenshot(path=str(out / "delete-refused-sites.png"), full_page=True)
+    # every register a supervisor keeps has the button; users (an admin's) have none
+    for section, key in (("instruments", "instruments"), ("base-points", "base_points"),
+                         ("campaigns", "campaigns")):
+        go(page, section)
+        n = page.locator(f"#list-{key} tbody tr").count()
+        assert n and page.locator(f"#list-{key} tbody tr button.delete").count() == n
+    go(page, "users")
+    assert page.locator("#list-users button.delete").count() == 0
+
+    zh = new_context(viewport=LANDSCAPE, locale="zh-CN").new_page()
+    open_admin(zh, "sites", ADMIN, lang="zh-CN")
+    zh.click(f"{row} button.delete")
+    assert zh.inner_text(f"{row} button.delete") == "立即删除（不可撤销）"
+    zh.click(f"{row} button.delete")
+    zh.wait_for_selector(f"{row} .delete-refused")
+    msg = zh.inner_text(f"{row} .delete-refused")
+    assert msg.startswith(f"测站 'Xinglong {tag}' 被 1 个测段和 1 个基准点引用"), msg
+    zh.screenshot(path=str(out / "delete-refused-sites-zh-CN.png"), full_page=True)

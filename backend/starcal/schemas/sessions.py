@@ -27,7 +27,7 @@ class _SessionFields(Strict):
     site: SiteIn | None = Field(default=None, description="Inline site when none is registered")
     base_point_id: int | None = Field(default=None, ge=1, le=MAX_ID)
     catalog_id: int | None = Field(default=None, ge=1, le=MAX_ID,
-                                   description="Default: the Hipparcos-2 catalog")
+                                   description="Default: the default catalog (Hipparcos-2 unless another is)")
     campaign_id: int | None = Field(default=None, ge=1, le=MAX_ID)
     campaign_phase: Literal["pre", "post"] | None = None
     eop: EopIn | None = None

@@ -86,12 +86,12 @@ def delete_register_row(db: Session, who: Caller, model: type[registers.Deletabl
     name = getattr(row, name_column)
     if isinstance(row, m.StarCatalog):
         if catalogs.is_builtin(row):
-            raise conflict("registers.catalog_builtin", "id", name=name)
+            raise conflict("registers.catalog_builtin", None, name=name)
         if row.is_default:
-            raise conflict("registers.catalog_default", "id", name=name)
+            raise conflict("registers.catalog_default", None, name=name)
     uses = registers.references(db, row)
-    if any(uses.values()):
-        raise conflict(code, "id", name=name, **uses)
+    if any(uses.values()):  # the record as a whole is refused: no field
+        raise conflict(code, None, name=name, **uses)
     audit_log.delete(db, who, row)
     registers.delete_row(db, row)
     commit(db)

@@ -8,6 +8,7 @@ from __future__ import annotations
 
 import copy
 import json
+import math
 
 import numpy as np
 import pytest
@@ -118,13 +119,33 @@ def _strip_software(x):
     return x
 
 
-def test_a_session_without_bursts_reduces_bit_identically_to_before():
+def _same_to_rounding(got, want, path: str = "") -> None:
+    """``got`` equals ``want`` in structure and text, and in every number to 1e-12 relative or
+    1e-9 absolute (in arcsec, a millionth of a mas). Another numpy build may sum in another
+    order or round ERFA's angles differently in the last bit: one ulp of a 1 rad angle is
+    4.6e-11″, so a residual taken between two such angles moves by a few 1e-11″."""
+    if isinstance(want, dict):
+        assert isinstance(got, dict) and got.keys() == want.keys(), path
+        for k in want:
+            _same_to_rounding(got[k], want[k], f"{path}.{k}")
+    elif isinstance(want, list):
+        assert isinstance(got, list) and len(got) == len(want), path
+        for i, (g, w) in enumerate(zip(got, want, strict=True)):
+            _same_to_rounding(g, w, f"{path}[{i}]")
+    elif isinstance(want, float) and not isinstance(want, bool):
+        assert isinstance(got, int | float) and math.isclose(got, want, rel_tol=1e-12, abs_tol=1e-9), \
+            f"{path}: {got!r} != {want!r}"
+    else:
+        assert got == want, f"{path}: {got!r} != {want!r}"
+
+
+def test_a_session_without_bursts_reduces_as_before():
     """examples/time-angle.json against the reports of the code before bursts were per burst
-    (tests/core/reductions/reference/, written at commit 9aaa4fc)."""
+    (tests/core/reductions/reference/, written at commit 9aaa4fc), to the last bits of a float."""
     root = __import__("pathlib").Path(__file__).resolve().parents[3]
     doc = parse_document(json.loads((root / "examples" / "time-angle.json").read_text()))
     ref = json.loads((root / "tests/core/reductions/reference/time_angle_example_reports.json").read_text())
     rep = json.loads(json.dumps(time_angle.reduce(doc, CTX)))
     fit = json.loads(json.dumps(ps.fit_document(doc, CTX)))
-    assert _strip_software(rep) == ref["time_angle"]
-    assert _strip_software(fit) == ref["pointing_model"]
+    _same_to_rounding(_strip_software(rep), ref["time_angle"])
+    _same_to_rounding(_strip_software(fit), ref["pointing_model"])

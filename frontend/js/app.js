@@ -17,7 +17,7 @@ import { addPending, noteFor } from "./sessions.js";
 import { resetSession, save, state } from "./state.js";
 import { initSubmit, refreshSubmit } from "./submit.js";
 import { onSyncChange, startSync, syncNow } from "./sync.js";
-import { $, $$, banner, clearProblems, fmt, h, problemText, readValue, showProblems, table } from "./ui.js";
+import { $, $$, banner, clearProblems, fmt, h, initHeaderMenu, problemText, readValue, showProblems, table } from "./ui.js";
 import { keepAwake } from "./wakelock.js";
 
 const VIEWS = ["login", "setup", "plan", "observe", "results", "sessions"];
@@ -70,6 +70,7 @@ function setNight(on) {
 }
 
 function initHeader() {
+  initHeaderMenu();
   const sel = $("#lang");
   sel.replaceChildren(...Object.entries(LANGUAGES).map(([k, v]) => h("option", { value: k }, v)));
   sel.value = getLanguage();

@@ -149,3 +149,20 @@ export function banner(text) {
   el.textContent = text || "";
   el.hidden = !text;
 }
+
+/** The header's secondary controls (language, night mode, review, sign out): in the header row on a
+ * tablet; on a phone folded behind #menu-toggle (css/field.css) so the header stays one row. The
+ * menu closes on a second touch of the toggle, a touch elsewhere or Escape. */
+export function initHeaderMenu() {
+  const bar = $("#topbar");
+  const toggle = $("#menu-toggle");
+  const setOpen = (open) => {
+    bar.classList.toggle("menu-open", open);
+    toggle.setAttribute("aria-expanded", String(open));
+  };
+  toggle.addEventListener("click", () => setOpen(!bar.classList.contains("menu-open")));
+  document.addEventListener("click", (e) => {
+    if (!bar.contains(/** @type {Node} */ (e.target))) setOpen(false);
+  });
+  document.addEventListener("keydown", (e) => { if (e.key === "Escape") setOpen(false); });
+}

@@ -3,9 +3,11 @@ points as a crew meets them on a phone — session start, its own plan and targe
 sighting by Mark → azimuth → Enter → elevation → Enter, where to point now, the wrong-star
 question, the compensated drift guard, Submit / returned with the comment / resubmit, the
 phone's session list, the equal-altitude clock and countdowns, registered site and instrument
-pickers offline. Each screen fits the width (nothing sideways), its controls are on screen and
-≥ 44 px, and is kept as test-output/phone/field-<topic>-<lang>-<day|night>.png (night: no
-pixel near white, measured from the screenshot)."""
+pickers offline; the one-row header with its ☰ menu (language, night mode, review, sign out),
+and Mark, both readings and Save on the first screen, page at the top, for either method. Each
+screen fits the width (nothing sideways), its controls are on screen and ≥ 44 px, and is kept
+as test-output/phone/field-<topic>-<lang>-<day|night>.png (night: no pixel near white, measured
+from the screenshot)."""
 
 from __future__ import annotations
 
@@ -35,11 +37,26 @@ pytestmark = pytest.mark.browser
 COMMENT = "Polaris sightings too few: add one more pair, then submit again. 北极星照准次数不足。"
 
 
-def _ready(page, look) -> None:
-    """Signed in: night mode switched on by its own button when the look asks for it."""
+def _ready(page, look, test_output) -> None:
+    """Signed in: the header is one row, language, night mode, review and sign-out folded behind
+    its ☰ menu; night mode switched on there when the look asks for it."""
+    assert page.is_hidden("#night")
+    page.tap("#menu-toggle")
+    page.wait_for_selector("#topbar.menu-open #night")
+    assert page.get_attribute("#menu-toggle", "aria-expanded") == "true"
     if look.night:
         page.tap("#night")
         page.wait_for_selector("html.night body.night")
+    fits(page, "menu")
+    on_screen(page, "#menu-toggle", "#lang", "#night", "#review-link", "#logout")
+    shoot(page, test_output, "field-menu", look, full_page=False)
+    page.tap("#menu-toggle")  # a second touch folds it away
+    page.wait_for_selector("#night", state="hidden")
+    assert page.get_attribute("#menu-toggle", "aria-expanded") == "false"
+    page.tap("#menu-toggle")  # and so does Escape
+    page.wait_for_selector("#topbar.menu-open #lang")
+    page.keyboard.press("Escape")
+    page.wait_for_selector("#lang", state="hidden")
 
 
 def _view(page, view: str) -> None:
@@ -56,13 +73,27 @@ def _screen(page, test_output, topic: str, look, *controls: str) -> None:
     shoot(page, test_output, f"field-{topic}", look)
 
 
+#: header and tab texts cut short (an ellipsis or a clamped line): none may be, in either language
+CLIPPED = """() => [...document.querySelectorAll("#topbar *, #tabs button")].filter((el) => {
+  const r = el.getBoundingClientRect();
+  if (r.width === 0 || r.height === 0 || !el.textContent.trim()) return false;
+  if (getComputedStyle(el).clipPath !== "none") return false;  // visually hidden on purpose (the title)
+  return el.scrollWidth > el.clientWidth + 1 || el.scrollHeight > el.clientHeight + 1;
+}).map((el) => `${el.id || el.tagName}: ${el.textContent.trim()}`)"""
+
+
 def _first_screen(page, *controls: str) -> None:
-    """Scrolled to the top, ``controls`` lie wholly on the first screen: no scrolling to reach them."""
+    """Scrolled to the top, ``controls`` lie wholly on the first screen: no scrolling to reach them;
+    the header is one row and none of its texts (nor a tab's) is cut short."""
     page.evaluate("window.scrollTo(0, 0)")
     bottoms = page.evaluate(
         "(sels) => sels.map((s) => document.querySelector(s).getBoundingClientRect().bottom)", list(controls))
-    print("phone first screen, bottoms (px):", dict(zip(controls, bottoms, strict=True)))
-    assert max(bottoms) <= PHONE["height"], dict(zip(controls, bottoms, strict=True))
+    header = page.evaluate("document.querySelector('#topbar').getBoundingClientRect().height")
+    shown = dict(zip(controls, bottoms, strict=True))
+    print("phone first screen, header", header, "px, bottoms (px):", shown)
+    assert max(bottoms) <= PHONE["height"], shown
+    assert header <= 60, f"the header is {header} px high: more than one row"
+    assert page.evaluate(CLIPPED) == []
 
 
 def _start(page, method: str) -> None:
@@ -89,7 +120,7 @@ def test_phone_arc_night_from_setup_to_resubmit(new_context, make_user, api_toke
     errors: list[str] = []
     page.on("pageerror", lambda e: errors.append(str(e)))
     login(page, observer, password)
-    _ready(page, look)
+    _ready(page, look, test_output)
     _view(page, "setup")
     page.select_option("#setup-method", "arc_length")
     _screen(page, test_output, "setup", look, "#setup-method", "#setup-arc-mode", "#setup-lat",
@@ -110,7 +141,8 @@ def test_phone_arc_night_from_setup_to_resubmit(new_context, make_user, api_toke
     page.wait_for_selector("#next-where[data-mode=true]")
     utc = page.get_attribute("#next-where", "data-utc")
     wait_js(page, f"document.querySelector('#next-where').dataset.utc !== '{utc}'")
-    _first_screen(page, "#next-target", "#next-where", "#pair-timer", "#mark")
+    _first_screen(page, "#next-target", "#next-where", "#pair-timer", "#mark", "#obs-az", "#obs-el",
+                  "#save-sighting")
     _screen(page, test_output, "observe-point-now", look, "#next-target", "#next-where", "#pair-timer",
             "#mark", "#obs-az", "#obs-el", "#save-sighting")
 
@@ -119,6 +151,8 @@ def test_phone_arc_night_from_setup_to_resubmit(new_context, make_user, api_toke
     target = page.input_value("#obs-target")
     page.tap("#mark")
     assert page.evaluate("document.activeElement.id") == "obs-az"
+    # marked: the time line under Mark pushes nothing needed off the first screen
+    _first_screen(page, "#mark", "#marked-utc", "#obs-az", "#obs-el", "#save-sighting")
     az, el = inst.read(target, page.get_attribute("#marked-utc", "data-utc"))
     page.keyboard.type(f"{az:.6f}")
     page.keyboard.press("Enter")
@@ -201,7 +235,7 @@ def test_phone_arc_night_from_setup_to_resubmit(new_context, make_user, api_toke
 def test_phone_equal_altitude_clock_countdowns_and_reading_check(new_context, test_output, look):
     page = phone(new_context, look).new_page()
     login(page)
-    _ready(page, look)
+    _ready(page, look, test_output)
     _start(page, "equal_altitude")
     page.wait_for_selector("#view-plan:not([hidden])")
     # a plan that started half an hour ago: stars already crossed and stars still to come
@@ -221,7 +255,8 @@ def test_phone_equal_altitude_clock_countdowns_and_reading_check(new_context, te
     assert rows == [s["target"] for s in sorted(plan["stars"], key=lambda s: s["crossing_utc"])]
     crossed = page.eval_on_selector_all("#ea-crossings li.crossed", "els => els.map((e) => e.dataset.target)")
     assert crossed and page.locator("#ea-crossings li.upcoming").count() == 1
-    _first_screen(page, "#ea-utc", "#ea-countdown")
+    _first_screen(page, "#next-target", "#next-where", "#ea-utc", "#ea-countdown", "#mark", "#obs-az",
+                  "#obs-el", "#save-sighting")
     _screen(page, test_output, "equal-altitude-clock", look, "#ea-utc", "#ea-countdown", "#mark",
             "#save-sighting")
 
@@ -229,6 +264,8 @@ def test_phone_equal_altitude_clock_countdowns_and_reading_check(new_context, te
     past = next(s for s in plan["stars"] if s["target"] == crossed[-1])
     sight(page, past["target"], past["azimuth_deg"], 47.0)
     assert kinds(page) == ["altitude"]
+    # the question above Mark: the next sighting's controls are still on the first screen
+    _first_screen(page, "#ea-reading-check", "#ea-utc", "#mark", "#obs-az", "#obs-el", "#save-sighting")
     page.locator("#ea-crossings li.upcoming").scroll_into_view_if_needed()
     _screen(page, test_output, "equal-altitude-check", look, "#ea-reading-check", "#ea-crossings li.upcoming")
 
@@ -257,7 +294,7 @@ def test_phone_registered_pickers_offline_and_the_session_syncs_by_id(new_contex
     ctx = phone(new_context, look)
     page = ctx.new_page()
     login(page, *make_user("observer"))
-    _ready(page, look)
+    _ready(page, look, test_output)
     page.wait_for_selector(f"#setup-site option[value='{site['id']}']", state="attached")
     # offline after one visit: the app and the kept lists open without the network
     wait_js(page, "navigator.serviceWorker && navigator.serviceWorker.controller !== null")

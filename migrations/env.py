@@ -1,4 +1,12 @@
-"""Alembic environment: StarCal's metadata, batch mode on SQLite, type comparison on."""
+"""Alembic environment: StarCal's metadata, batch mode on SQLite, type comparison on.
+
+On SQLite every pending migration runs in one transaction with foreign keys off, so that batch
+mode may drop and recreate a table other tables refer to (a DROP TABLE with foreign keys on
+would fail on the references, or cascade into them). PRAGMA foreign_keys cannot change inside a
+transaction: it is turned off before it, ``PRAGMA foreign_key_check`` runs before the commit
+(any row it returns fails the upgrade: nothing is committed) and foreign keys are on again
+after it (db/session.py turns them on for every connection).
+"""
 
 from __future__ import annotations
 
@@ -29,6 +37,33 @@ def _configure(connection) -> None:
     )
 
 
+def _run(connection) -> None:
+    """The pending migrations on ``connection``; on SQLite in one transaction, foreign keys off
+    (a connection already in a transaction keeps Alembic's own handling and its pragmas)."""
+    if connection.dialect.name != "sqlite" or connection.in_transaction():
+        _configure(connection)
+        with context.begin_transaction():
+            context.run_migrations()
+        return
+    raw = connection.connection.dbapi_connection  # PRAGMA outside SQLAlchemy's (auto)begin
+    raw.execute("PRAGMA foreign_keys=OFF")
+    try:
+        if raw.execute("PRAGMA foreign_keys").fetchone()[0]:
+            raise RuntimeError("SQLite kept its foreign keys on: not migrating")
+        with connection.begin():
+            _configure(connection)  # in the transaction: Alembic then begins and commits none of its own
+            migrations = context.get_context()
+            before = migrations.get_current_heads()
+            context.run_migrations()
+            if migrations.get_current_heads() != before:
+                broken = connection.exec_driver_sql("PRAGMA foreign_key_check").fetchall()
+                if broken:
+                    raise RuntimeError("migration left rows whose foreign key names no row "
+                                       f"(table, rowid, parent, fk): {broken[:20]}")
+    finally:
+        raw.execute("PRAGMA foreign_keys=ON")
+
+
 def run_migrations_offline() -> None:
     url = _url()
     context.configure(url=url, target_metadata=target_metadata, literal_binds=True,
@@ -40,16 +75,12 @@ def run_migrations_offline() -> None:
 def run_migrations_online() -> None:
     connection = config.attributes.get("connection")
     if connection is not None:
-        _configure(connection)
-        with context.begin_transaction():
-            context.run_migrations()
+        _run(connection)
         return
     engine = make_engine(_url())
     try:
         with engine.connect() as conn:
-            _configure(conn)
-            with context.begin_transaction():
-                context.run_migrations()
+            _run(conn)
     finally:
         engine.dispose()
 

@@ -8,6 +8,7 @@ Invariants the API relies on:
 - a reduction is a numbered version per session: options, provenance, report and the
   ids of the sightings it used;
 - every write leaves an :class:`AuditEntry` (who, what, when, before/after);
+- a deleted register row's id is never given to a new row (``NEVER_REUSE_IDS``);
 - a stored :class:`PointingModel` holds only known TPOINT terms with finite arcsec values
   (checked when the attributes are set, whoever writes the row).
 """
@@ -29,9 +30,6 @@ from sqlalchemy import (
     String,
     Text,
     UniqueConstraint,
-    event,
-    func,
-    select,
 )
 from sqlalchemy.orm import Mapped, mapped_column, relationship, validates
 
@@ -44,6 +42,13 @@ METHODS = methods.names()  # the registry's (:mod:`starcal.methods`)
 SESSION_STATUSES = ("draft", "submitted", "approved", "returned")
 CAMPAIGN_PHASES = ("pre", "post")
 API_KEY_SCOPES = ("ingest", "read", "account")
+
+
+#: register tables (deletable rows, :mod:`.registers`): SQLite's AUTOINCREMENT (sqlite_sequence)
+#: never gives a deleted id again, as PostgreSQL's sequences never do; without it SQLite numbers
+#: a new row max(rowid) + 1, so deleting the newest row would hand its id to the next one and a
+#: field device's cached id, or the audit trail, would name another record (migration 0010)
+NEVER_REUSE_IDS = {"sqlite_autoincrement": True}
 
 
 def _in(column: str, values: tuple[str, ...]) -> str:
@@ -89,7 +94,7 @@ class ApiKey(Base):
 
 class Instrument(Base):
     __tablename__ = "instruments"
-    __table_args__ = (CheckConstraint(_in("kind", INSTRUMENT_KINDS), name="kind"),)
+    __table_args__ = (CheckConstraint(_in("kind", INSTRUMENT_KINDS), name="kind"), NEVER_REUSE_IDS)
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     kind: Mapped[str] = mapped_column(String(32))
@@ -111,6 +116,7 @@ class Instrument(Base):
 
 class Site(Base):
     __tablename__ = "sites"
+    __table_args__ = NEVER_REUSE_IDS
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     name: Mapped[str] = mapped_column(String(200), unique=True)
@@ -130,6 +136,7 @@ class BasePoint(Base):
     """
 
     __tablename__ = "base_points"
+    __table_args__ = NEVER_REUSE_IDS
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     name: Mapped[str] = mapped_column(String(200), unique=True)
@@ -147,6 +154,7 @@ class BasePoint(Base):
 
 class StarCatalog(Base):
     __tablename__ = "catalogs"
+    __table_args__ = NEVER_REUSE_IDS
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     name: Mapped[str] = mapped_column(String(100), unique=True)
@@ -206,6 +214,7 @@ class Campaign(Base):
     """A field campaign bracketed by personal-equation calibrations at a base point (docs/design.md §1e)."""
 
     __tablename__ = "campaigns"
+    __table_args__ = NEVER_REUSE_IDS
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True)
     name: Mapped[str] = mapped_column(String(200), unique=True)
@@ -364,25 +373,3 @@ class AuditEntry(Base):
     entity_id: Mapped[int | None] = mapped_column(Integer)
     before: Mapped[dict[str, Any] | None] = mapped_column(JSON)
     after: Mapped[dict[str, Any] | None] = mapped_column(JSON)
-
-
-@event.listens_for(Site, "before_insert")
-@event.listens_for(BasePoint, "before_insert")
-@event.listens_for(Instrument, "before_insert")
-@event.listens_for(Campaign, "before_insert")
-@event.listens_for(StarCatalog, "before_insert")
-def _never_reuse_a_deleted_id(mapper: Any, connection: Any, target: Any) -> None:
-    """A deleted register row's id is never given again (PostgreSQL's sequences never do).
-
-    SQLite gives a new row the largest rowid + 1, so deleting the newest row would hand its id
-    to the next one: a field device's cached id, or the audit trail, would then name another
-    record. The audit log keeps every deleted id (``action = 'delete'``); the new row is
-    numbered past them. ``BEGIN IMMEDIATE`` serialises SQLite's writers, so this cannot race.
-    """
-    if target.id is not None or connection.dialect.name != "sqlite":
-        return
-    table = mapper.local_table
-    deleted = connection.scalar(select(func.max(AuditEntry.entity_id)).where(
-        AuditEntry.entity == table.name, AuditEntry.action == "delete"))
-    if deleted is not None:
-        target.id = max(connection.scalar(select(func.max(table.c.id))) or 0, deleted) + 1

@@ -10,7 +10,7 @@
 // (plotly-basic.min.js, 1.19 MB) come from the cache first and are refreshed in the background, so a
 // repeat visit does not wait for them and the review pages open offline after one visit.
 
-const CACHE = "starcal-field-v5";
+const CACHE = "starcal-field-v6";
 const SHELL = [
   "/", "/index.html", "/i18n.js", "/enums.js", "/servermessages.js", "/night.js", "/css/field.css", "/manifest.webmanifest", "/icon.svg",
   "/js/app.js", "/js/api.js", "/js/angles.js", "/js/clock.js", "/js/outbox.js", "/js/sync.js",
@@ -24,7 +24,7 @@ const SHELL = [
 const REVIEW = [
   "/review/", "/review/index.html", "/review/session.html", "/review/report.html", "/review/review.css",
   "/review/common.js", "/review/messages.js", "/review/charts.js", "/review/dashboard.js", "/review/historyview.js",
-  "/review/session.js", "/review/sessionview.js", "/review/report.js", "/review/downloads.js", "/review/offline.js",
+  "/review/session.js", "/review/sessionview.js", "/review/sessionchecks.js", "/review/early.js", "/review/report.js", "/review/downloads.js", "/review/offline.js",
   "/vendor/plotly-basic.min.js",
   "/admin/", "/admin/index.html", "/admin/admin.css", "/admin/admin.js", "/admin/crud.js", "/admin/files.js",
   "/admin/forms.js", "/admin/keys.js", "/admin/link.js", "/admin/messages.js", "/admin/resources.js",

@@ -112,6 +112,20 @@ function reached(path, ok) {
 }
 
 /**
+ * The answer review/early.js asked for ``path`` before the modules loaded (the same request:
+ * token, Accept, no-store), taken once; null when there is none or the token has changed since.
+ * @param {string} path @param {string|null} t the token this exchange sends
+ * @returns {Promise<Response>|null}
+ */
+function takeEarly(path, t) {
+  const early = typeof window !== "undefined" ? window.starcalEarly : undefined;
+  const kept = early && early.get(path);
+  if (!kept) return null;
+  early.delete(path);
+  return kept.token === t ? kept.answer : null;
+}
+
+/**
  * One exchange with the bearer token: the Response and its parsed body; throws the fetch
  * error when the server cannot be reached.
  * @param {string} method @param {string} path
@@ -137,7 +151,8 @@ async function exchange(method, path, body, form) {
   }
   let response;
   try {
-    response = await fetch(path, { method, headers, body: payload, cache: "no-store" });
+    const early = method === "GET" && body === undefined ? takeEarly(path, t) : null;
+    response = await (early || fetch(path, { method, headers, body: payload, cache: "no-store" }));
   } catch (err) {
     reached(path, false);
     throw err;

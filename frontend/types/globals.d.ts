@@ -12,4 +12,7 @@ interface Window {
   starcalI18n: Record<string, any>;
   /** the field app's state and outbox, for the browser tests */
   starcalField: Record<string, any>;
+  /** a page's data requests started by review/early.js before its modules load, by path;
+   *  js/api.js takes each once (its first GET of that path with the same token) */
+  starcalEarly?: Map<string, { token: string; answer: Promise<Response> }>;
 }

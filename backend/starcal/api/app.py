@@ -29,6 +29,7 @@ from ..config import Settings, get_settings
 from ..db.session import Database
 from . import errors, vendor_js
 from .body import BodyLimit
+from .compress import CompressReview
 from .headers import SecurityHeaders
 from .login import SignIn
 from .request_id import RequestId
@@ -194,6 +195,7 @@ def create_app(settings: Settings | None = None, database: Database | None = Non
     app.state.secret_key = secret_key(settings)
     app.state.sign_in = SignIn(settings)
     errors.install(app)
+    app.add_middleware(CompressReview)  # the review page's data (its one network wait on a repeat visit)
     app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes)
     app.add_middleware(SecurityHeaders)
     app.add_middleware(RequestId)  # outermost: every answer, and every log line, has an id

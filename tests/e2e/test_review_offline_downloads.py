@@ -54,6 +54,42 @@ def test_plotly_is_served_gzip_with_cache_headers(server_url, name):
         assert "MIT License" in httpx.get(f"{server_url}/vendor/LICENSE-plotly.js.txt").text
 
 
+def repeat_visit_asks_the_network_for_its_data_only(page, sid: int) -> None:
+    """The session page again, the service worker installed (issue 13: repeat visit <= 1 s at
+    150 ms round trip): every page, script, style and image comes from the worker's Cache
+    Storage, and the only answers from the network are the page's two data requests, each
+    asked once, by review/early.js (ahead of plotly.js and the module graph, not after them)."""
+    cdp = page.context.new_cdp_session(page)
+    sent: dict[str, dict] = {}
+    answered: dict[str, dict] = {}
+    cdp.on("Network.requestWillBeSent", lambda e: sent.setdefault(e["requestId"], e))
+    cdp.on("Network.responseReceived", lambda e: answered.setdefault(e["requestId"], e))
+    cdp.send("Network.enable")
+    page.goto(f"/review/session.html?id={sid}")
+    page.wait_for_selector("body[data-ready='1']", timeout=60_000)
+    page.wait_for_selector("#results-section .js-plotly-plot .main-svg")
+    cdp.detach()
+    data = {f"/api/v1/review/sessions/{sid}", f"/api/v1/history/sessions/{sid}"}
+    seen = []
+    for rid, e in sent.items():
+        path = e["request"]["url"].split("//", 1)[1].split("/", 1)[1]
+        path = "/" + path.split("?", 1)[0] if e["type"] != "Document" else "/" + path
+        r = answered.get(rid, {}).get("response", {})
+        source = r.get("serviceWorkerResponseSource") if r.get("fromServiceWorker") else "network"
+        seen.append((path, source, e))
+    print("repeat visit:", [(p, s) for p, s, _ in seen])
+    assert any(p.startswith("/review/session.html") for p, _, _ in seen) and len(seen) >= 20
+    static = [(p, s) for p, s, _ in seen if not p.startswith("/api/")]
+    assert [x for x in static if x[1] != "cache-storage"] == [], "static files that waited on the network"
+    asked = sorted(p for p, _, _ in seen if p.startswith("/api/"))
+    assert asked == sorted(data), "the repeat visit's API requests: the page's two data requests, once each"
+    for p, source, e in seen:
+        if p in data:
+            frames = (e.get("initiator", {}).get("stack") or {}).get("callFrames") or [{}]
+            by = frames[0].get("url", "")
+            assert source == "network" and by.endswith("/review/early.js"), (p, source, frames)
+
+
 def test_exports_download_with_the_token_and_pages_open_offline(new_context, seeded, test_output):
     ctx = new_context(viewport=LANDSCAPE, accept_downloads=True)
     page = ctx.new_page()
@@ -63,6 +99,7 @@ def test_exports_download_with_the_token_and_pages_open_offline(new_context, see
     sign_in(page, f"/review/session.html?id={sid}", seeded.supervisor)
     assert page.evaluate("document.querySelector('link[rel=icon]').href").endswith("/icon.svg")
     assert page.evaluate(SMALL) == []
+    repeat_visit_asks_the_network_for_its_data_only(page, sid)
 
     # an export link downloads the file (it answered 401 without the token)
     with page.expect_download() as info:

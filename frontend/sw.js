@@ -9,6 +9,8 @@
 // The review pages (/review/...) are kept the same way once visited, and /vendor/ files
 // (plotly-basic.min.js, 1.19 MB) come from the cache first and are refreshed in the background, so a
 // repeat visit does not wait for them and the review pages open offline after one visit.
+// Every file a review or admin page loads must be in SHELL or REVIEW (else a repeat visit
+// waits a round trip for it): tests/frontend/test_review_preload.py checks the lists.
 
 const CACHE = "starcal-field-v6";
 const SHELL = [

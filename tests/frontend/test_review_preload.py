@@ -1,8 +1,8 @@
 """The review and admin pages open from the service worker's cache alone: every file they load
 (scripts, their static and dynamic imports, styles, icons) is in frontend/sw.js's SHELL or
 REVIEW list, so a repeat visit asks the network for its data only; and the session review page
-preloads its whole module graph (``<link rel="modulepreload">``), so the graph is not fetched
-level by level (issue 13: repeat visit <= 1 s at 150 ms round trip)."""
+asks for its data before anything else (review/early.js), not after plotly.js and the module
+graph (issue 13: repeat visit <= 1 s at 150 ms round trip)."""
 
 from __future__ import annotations
 
@@ -85,13 +85,16 @@ def test_every_file_a_page_loads_is_kept_by_the_service_worker(page):
     assert all((FRONTEND / p.lstrip("/")).is_file() for p in needed)
 
 
-def test_the_session_page_preloads_its_whole_module_graph():
+def test_the_session_page_asks_its_data_first():
+    """review/early.js starts the data requests: the first script of the page, ahead of plotly.js
+    and the module scripts. No ``<link rel="modulepreload">`` of the module graph: measured
+    (bench/review_first_load.py), its 17 cache lookups in the worker delayed early.js's own answer
+    from the cache, and with it the data, by ~100 ms, while the module levels it would save are
+    loaded during the data's round trip anyway."""
     modules, other, preloads = page_files("/review/session.html")
-    graph = module_graph(modules)
-    assert {"/review/session.js", "/review/sessionchecks.js", "/js/arcmath.js", "/admin/messages.js"} <= graph
-    assert sorted(graph - preloads) == [], "modules the page does not preload (one round trip per import level)"
-    assert sorted(preloads - graph) == [], "preloads of modules the page does not use"
-    # the data requests start in a classic script ahead of plotly.js and the modules
+    assert "/review/early.js" in other and preloads == set()
     html = (FRONTEND / "review/session.html").read_text(encoding="utf-8")
-    assert html.index('src="early.js"') < html.index("plotly-basic.min.js") < html.index('src="session.js"')
-    assert "/review/early.js" in other
+    scripts = re.findall(r'<script\b[^>]*\bsrc="([^"]+)"', html)
+    assert scripts[0] == "early.js" and len(scripts) >= 5, scripts
+    assert 'data-early="/api/v1/review/sessions/{id} /api/v1/history/sessions/{id}"' in html
+    assert {"/review/session.js", "/review/sessionchecks.js", "/js/arcmath.js"} <= module_graph(modules)

@@ -5,14 +5,18 @@ and opens its session review page (``/review/session.html?id=...``: plotly chart
 table) in headless Chromium three times in one browser profile:
 
 - first load: nothing cached (no HTTP cache, no service worker);
-- repeat visit: the same page again, the service worker installed by the first visit;
+- repeat visit: the same page again, once the service worker installed by the first visit
+  (its downloads over the same link) controls the page;
 - offline: the same page with the network off (served by the service worker alone).
 
 Each time from navigation start to the page's ``body[data-ready='1']`` and its charts drawn,
 with the bytes the page received over the network (CDP encodedDataLength; answers the service
 worker gives from its cache are counted as 0). The emulated link is applied to the page and to
 the service worker's own fetches (both CDP targets), so a network-first answer of the worker
-pays the link too. Goal (issue 13): first load <= 6 s, repeat <= 1 s, offline after one visit.
+pays the link too. Printed: the median of the runs and each run's time, and the requests of
+the last repeat visit that were not answered from the worker's Cache Storage (CDP
+``serviceWorkerResponseSource``; the page's two data requests are expected there, no static
+file). Goal (issue 13): first load <= 6 s, repeat <= 1 s, offline after one visit.
 
     python bench/review_first_load.py [--runs 3]
 """
@@ -91,11 +95,33 @@ class Link:
         self.bytes = 0
         self.page.send("Network.enable")
         self.page.on("Network.loadingFinished", self._finished)
+        self.page.on("Network.requestWillBeSent", self._sent)
+        self.page.on("Network.responseReceived", self._answered)
+        self.sent: dict[str, str] = {}  # request id → path, of the current load
+        self.source: dict[str, str] = {}  # request id → "cache-storage" (the worker's cache) / "network"
         self.conditions = LINK
         self.attached: dict[str, str] = {}  # worker target id → session id
 
     def _finished(self, ev: dict) -> None:
         self.bytes += int(ev.get("encodedDataLength") or 0)
+
+    def _sent(self, ev: dict) -> None:
+        self.sent.setdefault(ev["requestId"], "/" + ev["request"]["url"].split("//", 1)[1].split("/", 1)[1])
+
+    def _answered(self, ev: dict) -> None:
+        r = ev["response"]
+        by_worker = r.get("fromServiceWorker") and r.get("serviceWorkerResponseSource")
+        self.source[ev["requestId"]] = by_worker or "network"
+
+    def reset(self) -> None:
+        self.bytes = 0
+        self.sent.clear()
+        self.source.clear()
+
+    def from_network(self) -> tuple[int, list[str]]:
+        """(requests of the current load, the paths of those not answered from the worker's cache)."""
+        return len(self.sent), sorted(p.split("?")[0] for rid, p in self.sent.items()
+                                      if self.source.get(rid, "network") != "cache-storage")
 
     def _to_worker(self, session_id: str, method: str, params: dict) -> None:
         msg = json.dumps({"id": int(time.monotonic() * 1e6) % 2**31, "method": method, "params": params})
@@ -117,7 +143,7 @@ class Link:
 
 
 def load(page, link: Link, url: str) -> tuple[float, int]:
-    link.bytes = 0
+    link.reset()
     t0 = time.perf_counter()
     page.goto(url, wait_until="commit", timeout=120_000)
     try:
@@ -147,14 +173,20 @@ def run_once(url: str, token: str, sid: int) -> dict:
         while not ctx.service_workers and time.monotonic() < deadline:
             time.sleep(0.2)
         link.apply(LINK)  # the worker's own fetches over the same link
-        time.sleep(12)  # its install downloads finish (over the emulated link)
+        # its install downloads finish (over the emulated link): it then takes the page over
+        controlled = "navigator.serviceWorker.controller !== null"
+        while not page.evaluate(controlled) and time.monotonic() < deadline:
+            time.sleep(0.2)
+        time.sleep(2)
         repeat = load(page, link, page_url)
+        asked, network = link.from_network()
         ctx.set_offline(True)
         link.apply(NO_LINK)
         offline = load(page, link, page_url)
         workers = len(link.attached)
         browser.close()
-    return {"first": first, "repeat": repeat, "offline": offline, "workers": workers}
+    return {"first": first, "repeat": repeat, "offline": offline, "workers": workers,
+            "repeat_asked": asked, "repeat_network": network}
 
 
 def main() -> None:
@@ -172,9 +204,11 @@ def main() -> None:
                   f"{int(plotly.headers.get('content-length', 0)) / 1e6:.2f} MB gzip; the full plotly.min.js "
                   f"{int(full.headers.get('content-length', 0)) / 1e6:.2f} MB gzip")
             h = {"Authorization": f"Bearer {token}"}
-            api_kb = [len(httpx.get(f"{url}{path}", headers=h, timeout=60).content) / 1e3
-                      for path in (f"/api/v1/review/sessions/{sid}", f"/api/v1/history/sessions/{sid}")]
-            print(f"the page's two API answers (uncompressed): {api_kb[0]:.1f} kB and {api_kb[1]:.1f} kB")
+            answers = [httpx.get(f"{url}{path}", headers={**h, "Accept-Encoding": "gzip"}, timeout=60)
+                       for path in (f"/api/v1/review/sessions/{sid}", f"/api/v1/history/sessions/{sid}")]
+            sizes = [f"{len(a.content) / 1e3:.1f} kB ({a.num_bytes_downloaded / 1e3:.1f} kB on the wire)"
+                     for a in answers]
+            print(f"the page's two API answers: {sizes[0]} and {sizes[1]}")
             runs = [run_once(url, token, sid) for _ in range(args.runs)]
         finally:
             proc.terminate()
@@ -185,7 +219,11 @@ def main() -> None:
     for kind in ("first", "repeat", "offline"):
         secs = statistics.median(r[kind][0] for r in runs)
         kb = statistics.median(r[kind][1] for r in runs) / 1e3
-        print(f"  {kind:8s} {secs:6.2f} s   {kb:9.1f} kB over the network")
+        each = ", ".join(f"{r[kind][0]:.2f}" for r in runs)
+        print(f"  {kind:8s} {secs:6.2f} s   {kb:9.1f} kB over the network   (runs: {each} s)")
+    last = runs[-1]
+    print(f"  repeat visit: {last['repeat_asked']} requests, answered by the network (not the worker's "
+          f"cache): {', '.join(last['repeat_network']) or 'none'}")
     naive = 4_815_814 * 8 / 2_000_000  # the full plotly.min.js sent uncompressed, as before issue 13
     print(f"  (the naive way, the full plotly.min.js uncompressed: {naive:.1f} s for it alone; "
           f"first load / that = {statistics.median(r['first'][0] for r in runs) / naive:.2f})")

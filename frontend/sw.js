@@ -9,8 +9,10 @@
 // The review pages (/review/...) are kept the same way once visited, and /vendor/ files
 // (plotly-basic.min.js, 1.19 MB) come from the cache first and are refreshed in the background, so a
 // repeat visit does not wait for them and the review pages open offline after one visit.
+// Every file a review or admin page loads must be in SHELL or REVIEW (else a repeat visit
+// waits a round trip for it): tests/frontend/test_review_preload.py checks the lists.
 
-const CACHE = "starcal-field-v5";
+const CACHE = "starcal-field-v6";
 const SHELL = [
   "/", "/index.html", "/i18n.js", "/enums.js", "/servermessages.js", "/night-mode.js", "/css/field.css", "/manifest.webmanifest", "/icon.svg",
   "/js/app.js", "/js/api.js", "/js/angles.js", "/js/clock.js", "/js/outbox.js", "/js/sync.js",
@@ -24,7 +26,7 @@ const SHELL = [
 const REVIEW = [
   "/review/", "/review/index.html", "/review/session.html", "/review/report.html", "/review/review.css",
   "/review/common.js", "/review/messages.js", "/review/charts.js", "/review/dashboard.js", "/review/historyview.js",
-  "/review/session.js", "/review/sessionview.js", "/review/report.js", "/review/downloads.js", "/review/offline.js",
+  "/review/session.js", "/review/sessionview.js", "/review/sessionchecks.js", "/review/early.js", "/review/report.js", "/review/downloads.js", "/review/offline.js",
   "/vendor/plotly-basic.min.js",
   "/admin/", "/admin/index.html", "/admin/admin.css", "/admin/admin.js", "/admin/crud.js", "/admin/files.js",
   "/admin/forms.js", "/admin/keys.js", "/admin/link.js", "/admin/messages.js", "/admin/resources.js",

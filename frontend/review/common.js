@@ -150,6 +150,12 @@ export async function withLogin(container, fn) {
   }
 }
 
+/** An error at the end of `container`: the server's own words, or, when the server could not
+ *  be reached (fetch's TypeError) and the service worker kept no copy, what to do about it. */
 export function showError(container, e) {
-  container.append(el("p", { class: "error", role: "alert" }, `${t("review.error")}: ${e.message || e}`));
+  const unreachable = e instanceof TypeError;
+  const text = unreachable ? t(navigator.onLine ? "review.unreachable" : "review.offline_not_kept")
+    : `${t("review.error")}: ${e.message || e}`;
+  for (const n of container.querySelectorAll(":scope > p.loading")) n.remove(); // the page's "…"
+  container.append(el("p", { class: "error", role: "alert", "data-unreachable": unreachable ? "true" : "false" }, text));
 }

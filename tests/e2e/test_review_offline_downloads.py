@@ -126,7 +126,16 @@ def test_exports_download_with_the_token_and_pages_open_offline(new_context, see
     ctx.set_offline(True)
     page.reload()
     wait_js(page, "typeof window.Plotly === 'object'")
-    page.goto(f"/review/session.html?id={seeded.arc_sessions[1]}")
-    wait_js(page, "typeof window.Plotly === 'object' && document.querySelector('header.bar')")
+    page.goto(f"/review/session.html?id={sid}")  # visited: its data were kept, charts drawn
+    page.wait_for_selector("body[data-ready='1']", timeout=60_000)
+    page.wait_for_selector("#results-section .js-plotly-plot .main-svg")
+    assert page.locator("[role=alert]").count() == 0
     page.screenshot(path=str(test_output / "review-offline-session.png"))
+    # never opened online on this device: the page says so and what to do (not "Failed to fetch")
+    page.goto(f"/review/session.html?id={seeded.arc_sessions[1]}")
+    page.wait_for_selector("[role=alert][data-unreachable='true']")
+    alert = page.inner_text("[role=alert]")
+    assert "not kept on this device" in alert and "Connect to the network" in alert, alert
+    assert "fetch" not in alert.lower()
+    page.screenshot(path=str(test_output / "review-offline-not-kept.png"))
     ctx.set_offline(False)

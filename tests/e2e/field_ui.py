@@ -143,3 +143,19 @@ def set_session_options(page, api_client, session_id: int, options: dict) -> Non
     for key, value in options.items():
         kept = f"(window.starcalField.state.session.options || {{}})[{json.dumps(key)}]"
         wait_js(page, f"JSON.stringify({kept}) === {json.dumps(json.dumps(value))}")
+
+
+def register_site(api_client, site_name: str, tag: str) -> tuple[dict, dict, dict]:
+    """Register, over REST, a site named ``site_name`` at the true site, a base point on it
+    ("Pillar A <tag>") and a theodolite (serial "R<tag>"): the ids a tablet can pick."""
+    site = api_client.post("/api/v1/sites", json={
+        "name": site_name, "latitude_deg": TRUE_SITE.latitude_deg,
+        "longitude_deg": TRUE_SITE.longitude_deg, "height_m": TRUE_SITE.height_m}).json()
+    bp = api_client.post("/api/v1/base-points", json={
+        "name": f"Pillar A {tag}", "site_id": site["id"], "latitude_deg": 40.00012,
+        "longitude_deg": 116.30021, "height_m": 51.0}).json()
+    inst = api_client.post("/api/v1/instruments", json={
+        "kind": "theodolite", "model": "T3", "serial": f"R{tag}"}).json()
+    for row in (site, bp, inst):
+        assert "id" in row, row
+    return site, bp, inst

@@ -8,7 +8,7 @@ import uuid
 
 import pytest
 from e2e_support import wait_js
-from field_ui import METEO, TRUE_SITE, login
+from field_ui import METEO, TRUE_SITE, login, register_site
 from review_seed import sign_in
 
 pytestmark = pytest.mark.browser
@@ -18,20 +18,13 @@ pytestmark = pytest.mark.browser
 def register(api_client):
     """A site, a base point on it, a base point elsewhere and an instrument, uniquely named."""
     tag = uuid.uuid4().hex[:6]
-    site = api_client.post("/api/v1/sites", json={
-        "name": f"Xinglong {tag}", "latitude_deg": TRUE_SITE.latitude_deg,
-        "longitude_deg": TRUE_SITE.longitude_deg, "height_m": TRUE_SITE.height_m}).json()
+    site, bp, inst = register_site(api_client, f"Xinglong {tag}", tag)
     other = api_client.post("/api/v1/sites", json={
         "name": f"Elsewhere {tag}", "latitude_deg": 30.5, "longitude_deg": 114.3}).json()
-    bp = api_client.post("/api/v1/base-points", json={
-        "name": f"Pillar A {tag}", "site_id": site["id"], "latitude_deg": 40.00012,
-        "longitude_deg": 116.30021, "height_m": 51.0}).json()
     far = api_client.post("/api/v1/base-points", json={
         "name": f"Pillar Z {tag}", "site_id": other["id"], "latitude_deg": 30.5,
         "longitude_deg": 114.3}).json()
-    inst = api_client.post("/api/v1/instruments", json={
-        "kind": "theodolite", "model": "T3", "serial": f"R{tag}"}).json()
-    for row in (site, other, bp, far, inst):
+    for row in (other, far):
         assert "id" in row, row
     return {"site": site, "bp": bp, "far": far, "inst": inst}
 

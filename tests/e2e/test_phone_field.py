@@ -26,6 +26,7 @@ from field_ui import (
     enter_sighting,
     login,
     open_observe,
+    register_site,
     saves,
 )
 from phone_ui import FIELD_SMALL, LOOKS, PHONE, fits, on_screen, phone, shoot
@@ -274,17 +275,7 @@ def test_phone_equal_altitude_clock_countdowns_and_reading_check(new_context, te
 def registered(api_client):
     """A registered site with a long name, a base point on it and an instrument."""
     tag = uuid.uuid4().hex[:6]
-    site = api_client.post("/api/v1/sites", json={
-        "name": f"Xinglong Observatory northern pillar field {tag}", "latitude_deg": TRUE_SITE.latitude_deg,
-        "longitude_deg": TRUE_SITE.longitude_deg, "height_m": TRUE_SITE.height_m}).json()
-    bp = api_client.post("/api/v1/base-points", json={
-        "name": f"Pillar A {tag}", "site_id": site["id"], "latitude_deg": 40.00012,
-        "longitude_deg": 116.30021, "height_m": 51.0}).json()
-    inst = api_client.post("/api/v1/instruments", json={
-        "kind": "theodolite", "model": "T3", "serial": f"R{tag}"}).json()
-    for row in (site, bp, inst):
-        assert "id" in row, row
-    return site, bp, inst
+    return register_site(api_client, f"Xinglong Observatory northern pillar field {tag}", tag)
 
 
 @pytest.mark.parametrize("look", LOOKS)

@@ -115,19 +115,50 @@ export function meanDirection(az1, el1, az2, el2, w) {
   return [mod(az1 + w * wrapPi(az2 - az1), TWO_PI), el1 + w * (el2 - el1)];
 }
 
-/** The ephemeris track of a target: its plan name (any case), "HIP n", or Polaris by any name. */
-export function findTrack(ephemeris, target) {
-  const tracks = ephemeris?.targets || [];
+/** The track of `target` among `tracks` (rows {target, hip, name_zh?}): its name (exact, then any
+ *  case), "HIP n", its Chinese name, or Polaris by any name; null when none is. */
+export function matchTrack(tracks, target) {
+  const rows = Array.isArray(tracks) ? tracks : [];
   const name = String(target ?? "").trim();
   if (!name) return null;
-  if (isPolarisName(name)) return tracks.find((x) => x.hip === POLARIS_HIP) || null;
-  const exact = tracks.find((x) => x.target === name);
+  if (isPolarisName(name)) return rows.find((x) => x.hip === POLARIS_HIP) || null;
+  const exact = rows.find((x) => x.target === name);
   if (exact) return exact;
   const lower = name.toLowerCase();
-  const anyCase = tracks.find((x) => String(x.target).toLowerCase() === lower);
+  const anyCase = rows.find((x) => String(x.target).toLowerCase() === lower);
   if (anyCase) return anyCase;
   const hip = /^hip\s*(\d+)$/i.exec(name);
-  return hip ? tracks.find((x) => x.hip === Number(hip[1])) || null : null;
+  if (hip) return rows.find((x) => x.hip === Number(hip[1])) || null;
+  return rows.find((x) => x.name_zh && x.name_zh === name) || null;
+}
+
+/** The ephemeris track of a target among the plan's targets (see matchTrack). */
+export function findTrack(ephemeris, target) {
+  return matchTrack(ephemeris?.targets, target);
+}
+
+/** Bound [arcsec] on a pair's theoretical arc when the star's track is the plan's coarse
+ *  bright-star table (ephemeris.bright: 600 s grid, nodes kept to 1e-3°) instead of a planned
+ *  target's fine track, vs ERFA: measured max 2.39″ (rms 0.85″) over 4032 Polaris–star arcs,
+ *  every table star of two plans (40° N, 33.9° S) at random instants, |Δt| ≤ 900 s
+ *  (tests/frontend/arcmath.test.mjs), rounded up. A planned track errs by < 0.001″. */
+export const COARSE_ARC_BOUND_ARCSEC = 3;
+
+/** Where the theory of `target` comes from: {grid, track, coarse} with `grid` the object that
+ *  carries start_unix_ms/step_s for directionAt — a planned target's fine track (coarse false),
+ *  else the bright-star table's coarse one (coarse true) — or null when neither has it. */
+export function findTheory(ephemeris, target) {
+  const fine = findTrack(ephemeris, target);
+  if (fine) return { grid: ephemeris, track: fine, coarse: false };
+  const star = matchTrack(ephemeris?.bright?.stars, target);
+  return star ? { grid: ephemeris.bright, track: star, coarse: true } : null;
+}
+
+/** Theoretical direction {az, el, coarse} [rad] of `target` at `tMs` (see findTheory), or null. */
+export function theoryAt(ephemeris, target, tMs) {
+  const src = findTheory(ephemeris, target);
+  const dir = src ? directionAt(src.grid, src.track, tMs) : null;
+  return dir ? { ...dir, coarse: src.coarse } : null;
 }
 
 const vectors = new WeakMap();
@@ -176,11 +207,17 @@ export function directionAt(ephemeris, track, tMs) {
  * sightings: [{target, utc (ISO), azimuth_deg, elevation_deg (as read), face, temperature_c,
  *   pressure_hpa, relative_humidity, wavelength_um, client_id}] (any order).
  * Returns {pairs: [{star_client_id, star_index, polaris_indices, pairing, dt_s, measured_arc_rad,
- * theoretical_arc_rad, d_minus_k_arcsec, residual_arcsec}], delta_arcsec, sigma_arcsec, n_pairs}.
- * A pair whose star or Polaris lies outside the ephemeris (or is not in it) is left out.
+ * theoretical_arc_rad, d_minus_k_arcsec, residual_arcsec, coarse}], delta_arcsec, sigma_arcsec,
+ * n_pairs, n_coarse, coarse}.
+ * A star the plan's targets lack is looked up in the bright-star table (findTheory): its pair is
+ * `coarse` (theory good to COARSE_ARC_BOUND_ARCSEC, not 0.001″). Δ and σ are those of the fine
+ * pairs only (`n_pairs` of them) — a coarse pair's error would sit in Δ and σ of an instrument
+ * good to 1″ — and a coarse pair's residual is its d − K less that Δ; with no fine pair at all,
+ * Δ and σ are the coarse pairs' (`coarse` true).
+ * A pair whose star or Polaris lies outside the ephemeris (or in neither table) is left out.
  */
 export function provisionalArc(sightings, ephemeris, { isRef = isPolarisName, bracketMaxS = 900 } = {}) {
-  const empty = { pairs: [], delta_arcsec: null, sigma_arcsec: null, n_pairs: 0 };
+  const empty = { pairs: [], delta_arcsec: null, sigma_arcsec: null, n_pairs: 0, n_coarse: 0, coarse: false };
   if (!ephemeris || !Array.isArray(ephemeris.targets)) return empty;
   const units = [];
   sightings.forEach((s, index) => {
@@ -195,7 +232,7 @@ export function provisionalArc(sightings, ephemeris, { isRef = isPolarisName, br
     u.t = (u.ms - t0) / 1000;
     u.az = mod(Number(u.s.azimuth_deg) * DEG, TWO_PI);
     u.el = unrefract(Number(u.s.elevation_deg) * DEG, meteoOf(u.s, ephemeris.refraction));
-    u.theory = directionAt(ephemeris, findTrack(ephemeris, u.s.target), u.ms);
+    u.theory = theoryAt(ephemeris, u.s.target, u.ms);
   }
   const pairs = [];
   units.forEach((u, k) => {
@@ -232,12 +269,16 @@ export function provisionalArc(sightings, ephemeris, { isRef = isPolarisName, br
       theoretical_arc_rad: dRad,
       d_minus_k_arcsec: (dRad - kRad) * ARCSEC_PER_RAD,
       residual_arcsec: null,
+      coarse: Boolean(u.theory.coarse || b.theory.coarse || a.theory.coarse),
     });
   });
-  const n = pairs.length;
-  if (!n) return empty;
-  const delta = pairs.reduce((acc, p) => acc + p.d_minus_k_arcsec, 0) / n;
+  if (!pairs.length) return empty;
+  const fine = pairs.filter((p) => !p.coarse);
+  const basis = fine.length ? fine : pairs;
+  const n = basis.length;
+  const delta = basis.reduce((acc, p) => acc + p.d_minus_k_arcsec, 0) / n;
   for (const p of pairs) p.residual_arcsec = p.d_minus_k_arcsec - delta;
-  const sigma = n > 1 ? Math.sqrt(pairs.reduce((acc, p) => acc + p.residual_arcsec ** 2, 0) / (n - 1)) : null;
-  return { pairs, delta_arcsec: delta, sigma_arcsec: sigma, n_pairs: n };
+  const sigma = n > 1 ? Math.sqrt(basis.reduce((acc, p) => acc + p.residual_arcsec ** 2, 0) / (n - 1)) : null;
+  return { pairs, delta_arcsec: delta, sigma_arcsec: sigma, n_pairs: n, n_coarse: pairs.length - fine.length,
+    coarse: !fine.length };
 }

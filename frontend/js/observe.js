@@ -10,7 +10,7 @@
 import { t } from "../i18n.js";
 import * as api from "./api.js";
 import { formatDms } from "./angles.js";
-import { isPolarisName, provisionalArc } from "./arcmath.js";
+import { COARSE_ARC_BOUND_ARCSEC, isPolarisName, provisionalArc } from "./arcmath.js";
 import * as clock from "./clock.js";
 import { byCrossing, renderCrossings, renderReadingCheck, tickCrossings } from "./crossings.js";
 import * as outbox from "./outbox.js";
@@ -196,10 +196,14 @@ function residualCell(p, rep, prov) {
       "data-dk": rep.d_minus_k_arcsec }, fmt(rep.residual_arcsec, 2));
   }
   if (prov) {
-    const el = h("span", { class: "residual provisional", "data-client-id": p.star.client_id,
-      "data-provisional": prov.residual_arcsec, "data-provisional-dk": prov.d_minus_k_arcsec,
-      "data-pairing": prov.pairing }, `≈${fmt(prov.residual_arcsec, 2)}`);
-    el.title = t("arc.provisional_title", { dk: fmt(prov.d_minus_k_arcsec, 2) });
+    // a star the plan does not hold (e.g. re-targeted to a bright star): the bright-star table's
+    // coarse track, good to ±COARSE_ARC_BOUND_ARCSEC, marked "≈*" and data-coarse
+    const el = h("span", { class: prov.coarse ? "residual provisional coarse" : "residual provisional",
+      "data-client-id": p.star.client_id, "data-provisional": prov.residual_arcsec,
+      "data-provisional-dk": prov.d_minus_k_arcsec, "data-pairing": prov.pairing,
+      "data-coarse": prov.coarse ? "true" : "false" }, `${prov.coarse ? "≈*" : "≈"}${fmt(prov.residual_arcsec, 2)}`);
+    el.title = t("arc.provisional_title", { dk: fmt(prov.d_minus_k_arcsec, 2) })
+      + (prov.coarse ? `. ${t("arc.coarse_title", { bound: COARSE_ARC_BOUND_ARCSEC })}` : "");
     return el;
   }
   return h("span", { class: "residual pending" }, navigator.onLine ? "…" : t("arc.pending"));
@@ -210,19 +214,20 @@ function renderArcPairs() {
   for (const p of arcReport?.pairs || []) for (const k of p.star_sightings || []) byStar.set(k, p);
   const provisional = provisionalPairs();
   const pairs = arcPairs();
-  let nProvisional = 0;
+  let nProvisional = 0, nCoarse = 0;
   table($("#pairs-table"), ["#", t("plan.star"), t("arc.dt"), pairLimit(state.session, null).mode === "classic" ? t("plan.tol1") : t("guard.column"), t("arc.residual")],
     pairs.map((p, i) => {
       const tol = pairLimit(state.session, toleranceFor(p.star.data.target)).limit_s;
       const rep = byStar.get(p.starIndex);
       const prov = rep ? null : provisional.byStar.get(p.star.client_id);
       if (prov) nProvisional += 1;
+      if (prov?.coarse) nCoarse += 1;
       return {
         over: tol !== null && p.dt_s > tol,
         cells: [i + 1, p.star.data.target, fmt(p.dt_s, 1), tol ?? "—", residualCell(p, rep, prov)],
       };
     }), (r) => (r.over ? "flag" : ""));
-  renderProvisionalLegend(nProvisional);
+  renderProvisionalLegend(nProvisional, nCoarse);
   const sum = $("#arc-summary");
   const pr = provisional.result;
   if (arcReport && arcReport.pointing_error_arcsec !== undefined) {
@@ -232,25 +237,36 @@ function renderArcPairs() {
     sum.dataset.n = String(arcReport.n_sightings_used);
     delete sum.dataset.provisionalDelta;
     sum.classList.remove("provisional");
+    delete sum.dataset.coarse;
   } else if (pr && pr.n_pairs) {
-    sum.textContent = t("arc.summary_provisional", { delta: fmt(pr.delta_arcsec, 2), sigma: fmt(pr.sigma_arcsec, 2), n: pr.n_pairs });
+    // Δ and σ of the fine pairs only (js/arcmath.js provisionalArc); the coarse pairs' when no other
+    sum.textContent = t("arc.summary_provisional", { delta: fmt(pr.delta_arcsec, 2), sigma: fmt(pr.sigma_arcsec, 2), n: pr.n_pairs })
+      + (pr.coarse ? t("arc.summary_coarse", { bound: COARSE_ARC_BOUND_ARCSEC })
+        : pr.n_coarse ? t("arc.summary_coarse_left_out", { k: pr.n_coarse }) : "");
     sum.dataset.provisionalDelta = String(pr.delta_arcsec);
+    sum.dataset.coarse = pr.coarse ? "true" : "false";
     sum.classList.add("provisional");
   } else {
     sum.textContent = "";
     delete sum.dataset.provisionalDelta;
+    delete sum.dataset.coarse;
     sum.classList.remove("provisional");
   }
 }
 
-/** "≈ computed on the tablet; the server's value replaces it when online", under the pairs. */
-function renderProvisionalLegend(n) {
+/** "≈ computed on the tablet; the server's value replaces it when online", under the pairs,
+ *  and a line for the pairs from the coarse bright-star table when there are some. */
+function renderProvisionalLegend(n, nCoarse = 0) {
   let legend = $("#provisional-legend");
   if (!legend) {
     legend = h("p", { id: "provisional-legend", class: "note provisional-legend arc-only" });
     $("#pairs-table").closest(".scroll").insertAdjacentElement("afterend", legend);
   }
   legend.textContent = n ? t("arc.provisional_legend") : "";
+  if (nCoarse) {
+    legend.append(h("br"), h("span", { class: "coarse-legend", "data-coarse": "true" },
+      t("arc.coarse_legend", { bound: COARSE_ARC_BOUND_ARCSEC })));
+  }
   legend.hidden = !n;
 }
 

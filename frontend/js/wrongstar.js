@@ -11,7 +11,7 @@
 import { getLanguage, t } from "../i18n.js";
 import * as api from "./api.js";
 import "./aid_messages.js";
-import { arcRad, directionAt, findTrack, isPolarisName, meteoOf } from "./arcmath.js";
+import { arcRad, directionAt, isPolarisName, matchTrack, meteoOf } from "./arcmath.js";
 import * as outbox from "./outbox.js";
 import { orientationDeg, pointNow, refract } from "./pointnow.js";
 import { $ } from "./ui.js";
@@ -37,7 +37,7 @@ function brightPlace(ephemeris, star, tMs, orientDeg, meteo) {
 function placeOf(ephemeris, target, tMs, polaris, meteo) {
   const p = pointNow(ephemeris, target, tMs, { polaris, meteo });
   if (p) return p.mode === "encoder" ? p : null;
-  const star = findTrack({ targets: ephemeris.bright?.stars }, target);
+  const star = matchTrack(ephemeris.bright?.stars, target);
   const orient = orientationDeg(ephemeris, polaris);
   return star && orient !== null ? brightPlace(ephemeris, star, tMs, orient, meteo) : null;
 }

@@ -1,8 +1,10 @@
 """Wrong star, at once — a bright star the plan does not hold: offline (after a reload from the
 service worker), a reading made on a bright non-planned star (ERFA's place, through a circle
 oriented 30° off north) is named as that star from the plan's bright-star table; one touch
-changes the target on the tablet, and after the sync the server stores the sighting under
-that star's name, at the same instant and reading."""
+changes the target on the tablet, and the pair at once shows a provisional residual from the
+bright-star table, marked coarse (the star is not a planned target) and left out of the
+provisional Δ; after the sync the server stores the sighting under that star's name, at the same
+instant and reading, and its reduction of it is within the coarse bound of what the tablet showed."""
 
 from __future__ import annotations
 
@@ -20,16 +22,23 @@ from field_ui import (
     start_session,
     unsynced,
 )
+from playwright.sync_api import expect
 from starcal.astro.places import observed_places
 from starcal.astro.spherical import arc_rad
 from starcal.astro.stars import default_catalog
+from test_field_provisional import PROVISIONAL
 
 pytestmark = pytest.mark.browser
 
+COARSE_BOUND = "import('/js/arcmath.js').then((m) => m.COARSE_ARC_BOUND_ARCSEC)"
 LOCAL_TARGETS = """async () => {
   const rows = await window.starcalField.outbox.listSightings(window.starcalField.state.session.key);
   return rows.map((r) => ({target: r.data.target, synced: r.synced, utc: r.data.utc}));
 }"""
+
+
+COARSE_FLAGS = """() => [...document.querySelectorAll('#pairs-table tbody tr .residual')].map(
+  (el) => ({coarse: el.dataset.coarse ?? null}))"""
 
 
 def bright_star_to_read(plan: dict) -> str:
@@ -98,12 +107,55 @@ def test_a_reading_of_a_bright_unplanned_star_is_named_and_changed_in_one_touch_
     assert [r["utc"] for r in local][1] == saved["utc"]
     assert unsynced(page) == 2
 
+    # the re-targeted pair's provisional residual, at once and offline, from the bright table
+    bound = page.evaluate(COARSE_BOUND)
+    page.wait_for_selector("#pairs-table .residual.provisional[data-coarse=true]")
+    first = page.evaluate(PROVISIONAL)
+    assert len(first) == 1 and first[0]["text"].startswith("≈*")
+    assert f"±{bound}″" in first[0]["title"]
+    expect(page.locator("#provisional-legend [data-coarse=true]")).to_contain_text(f"±{bound}″")
+    # alone, it is the whole provisional summary, which says so
+    assert page.get_attribute("#arc-summary", "data-coarse") == "true"
+    # Polaris again (brackets it), then the typed planned star read right: a fine pair
+    enter_sighting(page, inst)
+    enter_sighting(page, inst, target=typed)
+    assert page.is_hidden("#wrong-star")
+    wait_js(page, "document.querySelectorAll("
+                  "'#pairs-table .residual.provisional[data-provisional]').length === 2")
+    offline = page.evaluate(PROVISIONAL)
+    coarse = [r["coarse"] for r in page.evaluate(COARSE_FLAGS)]
+    assert coarse == ["true", "false"]
+    assert [r["pairing"] for r in offline] == ["bracketed", "preceding"]
+    # Δ is the fine pair's alone: its residual is 0, the coarse one's is its d − K less that
+    assert float(offline[1]["p"]) == pytest.approx(0.0, abs=1e-9)
+    assert float(offline[0]["p"]) == pytest.approx(
+        float(offline[0]["pdk"]) - float(offline[1]["pdk"]), abs=1e-9)
+    assert page.get_attribute("#arc-summary", "data-coarse") == "false"
+    assert "n = 1" in page.inner_text("#arc-summary")
+    page.screenshot(path=str(test_output / "field-wrong-star-bright-provisional.png"), full_page=True)
+    assert unsynced(page) == 4
+
     # back online: the server stores it once, under the right name, same instant and reading
     ctx.set_offline(False)
     page.wait_for_selector("#unsynced[data-count='0']", timeout=30_000)
     stored = api_client.get(f"/api/v1/sessions/{sid}/sightings").json()
-    assert [s["target"] for s in stored] == ["Polaris", bright]
+    assert [s["target"] for s in stored] == ["Polaris", bright, "Polaris", typed]
     assert not any(s["excluded"] for s in stored)
     assert stored[1]["raw"]["utc"] == saved["utc"]
     assert stored[1]["azimuth_deg"] == pytest.approx(saved["azimuth_deg"], abs=1e-9)
     assert stored[1]["elevation_deg"] == pytest.approx(saved["elevation_deg"], abs=1e-9)
+
+    # and its reduction (ERFA) of the same sightings: within the coarse bound of the tablet's
+    wait_js(page, "document.querySelectorAll('#pairs-table .residual[data-value]').length === 2",
+            timeout=30_000)
+    online = page.evaluate(PROVISIONAL)
+    assert [r["client_id"] for r in online] == [r["client_id"] for r in offline]
+    dk_coarse = abs(float(offline[0]["pdk"]) - float(online[0]["dk"]))
+    dk_fine = abs(float(offline[1]["pdk"]) - float(online[1]["dk"]))
+    # the server's residual of the bright-star pair, on the tablet's basis (Δ of the fine pair)
+    res_coarse = abs(float(offline[0]["p"]) - (float(online[0]["dk"]) - float(online[1]["dk"])))
+    print(f"re-targeted bright star: tablet vs server d − K {dk_coarse:.2f}\" (coarse, bound {bound}\"), "
+          f"residual {res_coarse:.2f}\"; planned star d − K {dk_fine:.3f}\"")
+    assert dk_coarse <= bound and res_coarse <= bound
+    assert dk_fine < 0.05
+    page.screenshot(path=str(test_output / "field-wrong-star-bright-synced.png"), full_page=True)

@@ -1,8 +1,10 @@
 """Node unit tests of the frontend's pure modules (tests/frontend/*.test.mjs, `node --test`),
 each given a truth file computed here in Python: astropy's Angle for the DMS parser, ERFA
-observed places for "where to point, now", the server's planner and MAX_GAP_S for the
-equal-altitude countdown and the pair timer. outbox/sync run on fake-indexeddb against a fake
-server whose ledger is their truth (0 lost, 0 duplicated).
+observed places for "where to point, now" and for the theoretical arcs of pairs whose star
+comes from the coarse bright-star table, the server's reduction of the same nights, the
+server's planner and MAX_GAP_S for the equal-altitude countdown and the pair timer.
+outbox/sync run on fake-indexeddb against a fake server whose ledger is their truth (0 lost,
+0 duplicated).
 
 node_modules comes from `npm ci` (the Makefile's lint step does it, `make test` runs lint first).
 """
@@ -23,8 +25,11 @@ from astropy.coordinates import Angle
 from astropy.time import Time, TimeDelta
 from starcal.astro import Meteo, Site
 from starcal.astro.places import observed_places
-from starcal.astro.stars import resolve_targets
+from starcal.astro.spherical import arc_rad
+from starcal.astro.stars import default_catalog, resolve_targets
 from starcal.planning import ArcPlanOptions, EqualAltitudePlanOptions, plan_arc_length, plan_equal_altitude
+from starcal.planning.ephemeris import arc_ephemeris
+from starcal.reductions import reduce_document
 from starcal.reductions.arc_length import MAX_GAP_S
 
 HERE = Path(__file__).resolve().parent
@@ -53,6 +58,11 @@ def run_node(name: str, truth: dict | None, tmp_path: Path) -> int:
     assert re.search(r"^# fail 0$", out, re.M), out[-3000:]
     assert passed >= 1, out
     print(f"{name}: {passed} node tests passed")
+    tap = ("Subtest:", "tests ", "suites ", "pass ", "fail ", "cancelled ", "skipped ", "todo ",
+           "duration_ms ")
+    for line in re.findall(r"^# (.+)$", out, re.M):  # what the tests logged (measured numbers)
+        if not line.startswith(tap):
+            print(f"  {name}: {line}")
     return passed
 
 
@@ -187,3 +197,107 @@ def test_every_node_test_file_has_its_wrapper():
 
 def test_fieldstate(tmp_path):
     assert run_node("fieldstate", None, tmp_path) == 3
+
+
+ARC_CASES = {  # the bright-star table's own test cases (tests/core/planning/test_plan_bright_stars.py)
+    "beijing-1h": (Site(40.0, 116.3, 50.0), Time("2026-12-14T13:00:00", scale="utc"),
+                   ArcPlanOptions(n_stars=6)),
+    "south-3h": (Site(-33.9, 18.4, 1200.0), Time("2027-05-02T19:30:00", scale="utc"),
+                 ArcPlanOptions(window_s=3 * 3600.0, min_elevation_deg=25.0, n_stars=8, max_mag=3.0)),
+}
+
+
+def _iso_ms(t: Time) -> list[str]:
+    return [x[:23] + "Z" for x in np.atleast_1d(t.isot)]
+
+
+def _coarse_arcs(plan: dict, site: Site, rng: np.random.Generator, per_star: int) -> list[dict]:
+    """ERFA arcs Polaris (at t_p) – bright-table star (at t_s, |t_s − t_p| ≤ 900 s), unrefracted,
+    at random instants over the whole of both grids."""
+    eph, table = plan["ephemeris"], plan["ephemeris"]["bright"]
+    span_s = min((eph["n_times"] - 1) * eph["step_s"], (table["n_times"] - 1) * table["step_s"])
+    cat = default_catalog()
+    stars = table["stars"]
+    n = len(stars) * per_star
+    t_s = rng.uniform(0.0, span_s, n)
+    t_s[::per_star] = 0.0  # the grid's ends: the one-sided Lagrange intervals
+    t_s[1::per_star] = span_s
+    t_p = np.clip(t_s + rng.uniform(-900.0, 900.0, n), 0.0, span_s)
+    t0 = Time(eph["start_utc"].rstrip("Z"), scale="utc")
+    rows = np.repeat([cat.index_of_hip(s["hip"]) for s in stars], per_star)
+    pol = np.full(n, cat.index_of_hip(11767))
+    op = observed_places(cat.take(np.concatenate([rows, pol])),
+                         t0 + TimeDelta(np.concatenate([t_s, t_p]), format="sec"), site)
+    az, el = op.azimuth_rad, op.elevation_unrefracted_rad
+    arc = arc_rad(az[:n], el[:n], az[n:], el[n:])
+    names = np.repeat([s["target"] for s in stars], per_star)
+    ms0 = eph["start_unix_ms"]
+    return [{"target": str(names[k]), "star_ms": ms0 + 1000.0 * t_s[k], "polaris_ms": ms0 + 1000.0 * t_p[k],
+             "arc_rad": float(arc[k])} for k in range(n)]
+
+
+def _read(site: Site, layout: list[tuple[str, str, float]], start: Time,
+          rng: np.random.Generator) -> list[dict]:
+    """Face-left sightings of (typed name, catalog name, offset_s) read by an instrument with
+    index errors and 1" noise, refracted with each sighting's own meteo (as
+    tests/core/planning/test_arcmath_js.py)."""
+    utc = Time([x.rstrip("Z") for x in _iso_ms(start + TimeDelta([o for *_, o in layout], format="sec"))],
+               scale="utc")
+    n = len(layout)
+    p, tc, rh = rng.uniform(990, 1025, n), rng.uniform(-5, 15, n), rng.uniform(0.2, 0.9, n)
+    op = observed_places(resolve_targets([c for _, c, _ in layout]), utc, site, meteo=Meteo(p, tc, rh, 0.55))
+    noise = rng.normal(0.0, 1.0 / 3600, (2, n))
+    az = (op.azimuth_deg + 40 / 3600 + noise[0] / np.cos(op.elevation_rad)) % 360
+    return [{"target": typed, "utc": _iso_ms(utc[i])[0], "face": "L", "client_id": f"c{i}",
+             "azimuth_deg": float(az[i]),
+             "elevation_deg": float(op.elevation_deg[i] + 12 / 3600 + noise[1, i]),
+             "temperature_c": float(tc[i]), "pressure_hpa": float(p[i]), "relative_humidity": float(rh[i])}
+            for i, (typed, _, _) in enumerate(layout)]
+
+
+def _reduce(site: Site, sightings: list[dict]) -> dict:
+    doc = {"format": "starcal-observations/1", "method": "arc_length",
+           "site": {"latitude_deg": site.latitude_deg, "longitude_deg": site.longitude_deg,
+                    "height_m": site.height_m, "approximate": True},
+           "sightings": [{k: v for k, v in s.items() if k != "client_id"} for s in sightings]}
+    rep = reduce_document(doc)
+    assert rep["mode"] == "compensated"
+    return rep
+
+
+def test_arcmath(tmp_path):
+    rng = np.random.default_rng(35)
+    cases = []
+    for name, (site, start, opts) in ARC_CASES.items():
+        plan = plan_arc_length(site, start, opts)
+        cases.append({"name": name, "ephemeris": plan["ephemeris"],
+                      "arcs": _coarse_arcs(plan, site, rng, 16)})
+    # one night at 40° N: Polaris, planned stars and bright-table stars named as the tablet writes
+    # them after a re-target (the table's name), in lower case, as "HIP n" and in Chinese
+    site, start, opts = ARC_CASES["beijing-1h"]
+    plan = plan_arc_length(site, start, opts)
+    eph = plan["ephemeris"]
+    op = observed_places(resolve_targets([s["target"] for s in eph["bright"]["stars"]]),
+                         start + TimeDelta(np.full(len(eph["bright"]["stars"]), 600.0), format="sec"), site)
+    up = [s for s, e in zip(eph["bright"]["stars"], op.elevation_deg, strict=True) if 20 < e < 80]
+    zh = next(s for s in up if s.get("name_zh"))
+    others = [s for s in up if s is not zh][:3]
+    planned = [s["target"] for s in plan["stars"]]
+    typed = [(others[0]["target"], others[0]["target"]), (others[1]["target"].lower(), others[1]["target"]),
+             (f"HIP {others[2]['hip']}", others[2]["target"]), (zh["name_zh"], zh["target"])]
+    layout, t = [], 60.0
+    for k in range(4):
+        layout += [("Polaris", "Polaris", t), (planned[k], planned[k], t + 70),
+                   ("Polaris", "Polaris", t + 140), (typed[k][0], typed[k][1], t + 210)]
+        t += 280
+    layout.append(("Polaris", "Polaris", t))
+    sightings = _read(site, layout, start, rng)
+    night = {"ephemeris": eph, "sightings": sightings, "server": _reduce(site, sightings),
+             "coarse_index": [i for i, (ty, _, _) in enumerate(layout)
+                              if ty not in planned and ty != "Polaris"]}
+    # the same stars both fine (the targets' 60 s, 1e-9° grid) and coarse (the bright table's)
+    both_cat = resolve_targets(["Polaris"] + [s["target"] for s in up[:6]])
+    both = arc_ephemeris(both_cat, site, start, opts.window_s,
+                         bright=both_cat.take(np.arange(1, len(both_cat))))
+    truth = {"cases": cases, "night": night, "both": both, "fine_tolerance_arcsec": 0.02}
+    assert run_node("arcmath", truth, tmp_path) == 4

@@ -5,7 +5,9 @@
 // POST /api/v1/reductions on the sightings entered so far, whenever the server is reachable.
 // Until the server's value is there (offline, the normal case on a mountain), each arc pair
 // shows a provisional residual computed on the tablet from the plan's ephemeris
-// (js/arcmath.js: the server's compensated-mode theory, face-left readings only).
+// (js/arcmath.js: the server's compensated-mode theory, face-left readings only); a star the
+// plan's targets lack (re-targeted to a bright star) from the coarse bright-star table, marked
+// data-coarse and left out of the provisional Δ/σ.
 
 import { t } from "../i18n.js";
 import * as api from "./api.js";

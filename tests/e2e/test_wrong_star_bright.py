@@ -133,6 +133,13 @@ def test_a_reading_of_a_bright_unplanned_star_is_named_and_changed_in_one_touch_
     assert page.get_attribute("#arc-summary", "data-coarse") == "false"
     assert "n = 1" in page.inner_text("#arc-summary")
     page.screenshot(path=str(test_output / "field-wrong-star-bright-provisional.png"), full_page=True)
+    page.select_option("#lang", "zh-CN")  # the coarse mark in Chinese too
+    expect(page.locator("#provisional-legend [data-coarse=true]")).to_contain_text(
+        f"来自粗略亮星表（计划外的星）：±{bound}″")
+    assert f"来自粗略亮星表（该星不在计划中）：±{bound}″" in page.evaluate(PROVISIONAL)[0]["title"]
+    assert "1 对来自亮星表" in page.inner_text("#arc-summary")
+    page.screenshot(path=str(test_output / "field-wrong-star-bright-provisional-zh.png"), full_page=True)
+    page.select_option("#lang", "en")
     assert unsynced(page) == 4
 
     # back online: the server stores it once, under the right name, same instant and reading

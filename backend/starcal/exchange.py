@@ -27,7 +27,7 @@ from pydantic import (
     field_validator,
 )
 
-from . import jsontext, messages, methods
+from . import datetext, jsontext, messages, methods
 from .errors import InputError, Problem
 from .ranges import (
     ELEVATION_DEG_RANGE,
@@ -249,11 +249,16 @@ PYDANTIC_CODES = {
     "string_pattern_mismatch": ("text.pattern", ("pattern",)),
     "int_parsing": ("type.integer_text", ()), "int_from_float": ("type.integer_fraction", ()),
     "float_parsing": ("type.number_text", ()), "bool_parsing": ("type.bool_text", ()),
-    "datetime_parsing": ("type.datetime", ()), "datetime_from_date_parsing": ("type.datetime", ()),
-    "datetime_type": ("type.datetime_type", ()), "date_parsing": ("type.date", ()),
-    "date_from_datetime_parsing": ("type.date", ()), "date_type": ("type.date", ()),
+    "datetime_type": ("type.datetime_type", ()), "date_type": ("type.date_format", ()),
     "date_from_datetime_inexact": ("type.date_only", ()),
     "timezone_aware": ("type.timezone", ()),
+}
+#: pydantic's date/datetime parse errors → (code with the nested ``reason``, code without one)
+DATE_PARSING = {
+    "datetime_parsing": ("type.datetime", "type.datetime_format"),
+    "datetime_from_date_parsing": ("type.datetime", "type.datetime_format"),
+    "date_parsing": ("type.date", "type.date_format"),
+    "date_from_datetime_parsing": ("type.date", "type.date_format"),
 }
 #: pydantic error types whose ``expected`` lists the allowed values
 CHOICE_TYPES = ("literal_error", "enum")
@@ -279,8 +284,8 @@ def pydantic_problem(err: Any, field: str | None, codes: dict[str, str] = REQUES
     """One pydantic error as a coded :class:`Problem`: StarCal's own codes (raised with
     :func:`starcal.messages.pydantic_error`) keep their code and params; pydantic's types map to
     a code whose params come from the error's ``ctx`` (allowed values as a list, a JSON syntax
-    error as a nested ``json.*`` message); any other type is ``request.invalid`` with the type
-    and pydantic's text as a detail."""
+    error as a nested ``json.*`` message, a date's parse error with its nested ``datetime.*``
+    reason); any other type is ``request.invalid`` with the type and pydantic's text as a detail."""
     kind = str(err.get("type", ""))
     ctx = err.get("ctx") or {}
     if kind in codes:
@@ -294,6 +299,10 @@ def pydantic_problem(err: Any, field: str | None, codes: dict[str, str] = REQUES
         values = allowed_values(str(ctx.get("expected", "")))
         if values is not None:
             return Problem.of("choice.one_of", field, expected=values)
+    if kind in DATE_PARSING:  # speedate's reason as a nested datetime.* message, when known
+        reason = datetext.reason_of(kind, ctx.get("error"), err.get("input"))
+        with_reason, without = DATE_PARSING[kind]
+        return Problem.of(with_reason, field, reason=reason) if reason else Problem.of(without, field)
     if kind in PYDANTIC_CODES:
         code, names = PYDANTIC_CODES[kind]
         return Problem.of(code, field, **{n: ctx.get(n) for n in names})

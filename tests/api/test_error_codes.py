@@ -51,6 +51,9 @@ DYNAMIC_CODES = {
     ("messages.py", "code"),                # pydantic_error
     ("exchange.py", "codes[kind]"),         # REQUEST_CODES / DOCUMENT_CODES: literal codes
     ("exchange.py", "code"),                # PYDANTIC_CODES: literal codes
+    ("exchange.py", "with_reason"),         # DATE_PARSING: literal codes
+    ("exchange.py", "without"),             # the same
+    ("datetext.py", "code"),                # REASON_CODES: literal codes
     ("jsontext.py", "code"),                # SYNTAX_CODES: literal codes
 }
 #: where a Problem is built from parts rather than from a code (the pydantic and HTTP adapters)
@@ -216,7 +219,11 @@ def test_frontend_renderer_formats_every_template_exactly_as_the_server():
     listed = {"code": "tpoint_file.record_values", "params": {"problems": [
         {"code": "tpoint_file.raw_azimuth", "params": {"value": 999.5}},
         {"code": "tpoint_file.observed_elevation", "params": {"value": -91}}]}}
-    cases += [nested, listed]
+    from starcal.datetext import REASON_CODES
+
+    reasons = [{"code": outer, "params": {"reason": {"code": code, "params": {}}}}
+               for outer in ("type.date", "type.datetime") for code in sorted(set(REASON_CODES.values()))]
+    cases += [nested, listed, *reasons]
     got = _js("m.SERVER_MESSAGES.en = input.en;"
               "console.log(JSON.stringify(input.cases.map((c) => m.render(c.code, c.params, 'en'))));",
               {"en": MESSAGES, "cases": cases})
@@ -292,7 +299,7 @@ FOREIGN_SAMPLES: dict[str, object] = {
     "exc": "could not convert string to float: 'abc'",
     "error": "input is too short",
     "msg": "Expecting ',' delimiter",
-    "reason": "connection refused",
+    "reason": {"code": "datetime.month_range", "params": {}},
     "strerror": "Cannot assign requested address",
     "strip": "pg_dump: error: connection to server failed",
     "message": "no site with id 3",
@@ -311,7 +318,9 @@ TERM_SAMPLES = {
     ("review.already", "state_now"): "excluded",
 }
 #: param names whose values are text from outside StarCal wherever they occur
-FOREIGN_PARAMS = {"detail", "exc", "error", "msg", "reason", "strerror", "strip", "message"}
+FOREIGN_PARAMS = {"detail", "exc", "error", "msg", "strerror", "strip", "message"}
+#: params that carry a nested message (its code is translated, never prose)
+NESTED_PARAMS = ("problem", "reason")
 #: params shown as sent (a regular expression, a pydantic error type: fallback only), not prose
 VERBATIM = {("text.pattern", "pattern"), ("request.invalid", "type"), ("context.reduction_failed", "name")}
 #: a quoted technical detail after a full Chinese sentence: the one place foreign text may show
@@ -332,7 +341,7 @@ def _zh_cases() -> list[dict]:
                 params[name] = "«0-9»"
             elif (code, name) in TERM_SAMPLES:
                 params[name] = TERM_SAMPLES[(code, name)]
-            elif name in FOREIGN_SAMPLES and (name in FOREIGN_PARAMS or name in ("expected", "problem")):
+            elif name in FOREIGN_SAMPLES and (name in FOREIGN_PARAMS or name in ("expected", *NESTED_PARAMS)):
                 params[name] = FOREIGN_SAMPLES[name]
             elif spec.startswith(":"):
                 params[name] = 12.5
@@ -354,7 +363,7 @@ def _foreign_words(zh_templates: dict, cases: list[dict], rendered: list[str]) -
     for case, text in zip(cases, rendered, strict=True):
         code = case["code"]
         own = _literal_words(zh_templates[code]) | TECHNICAL_WORDS
-        for nested in (case["params"].get("problem"),):
+        for nested in (case["params"].get(name) for name in NESTED_PARAMS):
             if isinstance(nested, dict):
                 own |= _literal_words(zh_templates[nested["code"]])
         words = [w for w in ASCII_WORD.findall(QUOTED_DETAIL.sub("", text)) if w not in own]
@@ -376,6 +385,8 @@ def test_chinese_sentences_carry_no_foreign_text():
     assert by_code["choice.one_of"] == "取值应为角距法、时角法或等高法"
     assert by_code["body.json_syntax"] == "不是有效的 JSON：第 «值» 行第 «值» 列，两项之间应为 ','"
     assert by_code["eop.not_finals"].endswith("技术细节：「could not convert string to float: 'abc'」")
+    assert by_code["type.datetime"] == (
+        "应为 ISO 8601 格式的有效日期时间（例如 2024-03-01T21:15:30Z）：月份应在 1–12 之间")
     # every param that can carry foreign text is either quoted as a detail or structured
     for code, template in zh.items():
         for name in set(fields_of(template)) & FOREIGN_PARAMS:
@@ -383,16 +394,34 @@ def test_chinese_sentences_carry_no_foreign_text():
                 code, template)
 
 
+def test_every_date_reason_reads_in_chinese_inside_its_sentence():
+    """Each datetime.* reason nested in type.date and type.datetime renders a Chinese sentence
+    with no English word (the reason is a code, never speedate's text)."""
+    from starcal.datetext import REASON_CODES
+
+    cases = [{"code": outer, "params": {"reason": {"code": code, "params": {}}}}
+             for outer in ("type.date", "type.datetime") for code in sorted(set(REASON_CODES.values()))]
+    zh, rendered = _js("console.log(JSON.stringify([m.SERVER_MESSAGES['zh-CN'],"
+                       " input.map((c) => m.render(c.code, c.params, 'zh-CN'))]));", cases)
+    assert len(rendered) == 2 * len(set(REASON_CODES.values())) > 40
+    assert not _foreign_words(zh, cases, rendered)
+    for case, text in zip(cases, rendered, strict=True):
+        reason = zh[case["params"]["reason"]["code"]]
+        assert text.endswith(f"：{reason}") and re.search(r"[\u4e00-\u9fff]", reason), text
+
+
 def test_the_foreign_text_check_fails_on_prose_params():
     """The check is real: the templates as they were (issue 13) fail it."""
     before = {"choice.one_of": "取值应为 {expected}", "catalog.os_bsc_record": "不是 OS-BSC 记录：{exc}",
               "request.invalid": "输入无效：{error}",
-              "type.date": "应为 YYYY-MM-DD 格式的有效日期（{error}）"}
+              "type.date": "应为 YYYY-MM-DD 格式的有效日期（{error}）",
+              "type.datetime": "应为有效的日期时间：{reason}"}
     prose = "'arc_length', 'time_angle' or 'equal_altitude'"  # pydantic's ctx["expected"]
     cases = [{"code": "choice.one_of", "params": {"expected": prose}},
              {"code": "catalog.os_bsc_record", "params": {"exc": FOREIGN_SAMPLES["exc"]}},
              {"code": "request.invalid", "params": {"error": "Input should be a valid dictionary"}},
-             {"code": "type.date", "params": {"error": "input is too short"}}]
+             {"code": "type.date", "params": {"error": "input is too short"}},
+             {"code": "type.datetime", "params": {"reason": "month value is outside expected range of 1-12"}}]
     rendered = _js("m.SERVER_MESSAGES['zh-CN'] = {...m.SERVER_MESSAGES['zh-CN'], ...input.before};"
                    "console.log(JSON.stringify(input.cases.map((c) =>"
                    " m.render(c.code, c.params, 'zh-CN'))));",
@@ -475,11 +504,15 @@ def test_every_allowed_value_of_a_request_has_chinese_words():
 
 
 def test_pydantic_and_json_tables_name_catalog_codes():
-    from starcal.exchange import PYDANTIC_CODES
+    from starcal.datetext import REASON_CODES
+    from starcal.exchange import DATE_PARSING, PYDANTIC_CODES
     from starcal.jsontext import SYNTAX_CODES
 
     assert {code for code, _ in PYDANTIC_CODES.values()} <= set(MESSAGES)
     assert {code for _, code in SYNTAX_CODES} <= set(MESSAGES)
+    assert {code for pair in DATE_PARSING.values() for code in pair} <= set(MESSAGES)
+    assert set(REASON_CODES.values()) <= set(MESSAGES)
+    assert all(set(fields_of(MESSAGES[code])) == {"reason"} for code, _ in DATE_PARSING.values())
 
 
 # --- pydantic's refusals as StarCal codes with structured params (both engines) --------------
@@ -510,7 +543,7 @@ def test_pydantic_refusals_carry_codes_and_structured_params(api):
     assert _details(c.post(url, headers=h, json={**good, "elevation_deg": 95})) == [
         ("elevation_deg", "range.le", {"le": 90})]
     assert _details(c.post(url, headers=h, json={**good, "utc": "2024-13-01T20:00:00Z"})) == [
-        ("utc", "type.datetime", {})]
+        ("utc", "type.datetime", {"reason": {"code": "datetime.month_range", "params": {}}})]
     assert _details(c.post(url, headers=h, json={**good, "target": ""})) == [
         ("target", "length.text_min", {"min_length": 1})]
     broken = c.post(url, headers={**h, "Content-Type": "application/json"},
@@ -527,9 +560,11 @@ def test_pydantic_refusals_carry_codes_and_structured_params(api):
     assert kinds == [("kind", "choice.one_of", {"expected": [
         "phototheodolite", "total_station", "theodolite", "telescope", "other"]})]
     # a calendar date: not a date, or a date with a time of day
-    for starts_on, code in (("2024-02-30", "type.date"), ("2024-03-01T10:00:00Z", "type.date_only")):
+    for starts_on, code, params in (
+            ("2024-02-30", "type.date", {"reason": {"code": "datetime.day_range", "params": {}}}),
+            ("2024-03-01T10:00:00Z", "type.date_only", {})):
         campaign = c.post("/api/v1/campaigns", headers=sup, json={"name": "c", "starts_on": starts_on})
-        assert _details(campaign) == [("starts_on", code, {})]
+        assert _details(campaign) == [("starts_on", code, params)]
     # a query parameter's choice
     part = c.get(f"/api/v1/exports/sessions/{session.json()['id']}.csv", headers=h, params={"part": "all"})
     assert _details(part) == [("part", "choice.one_of", {"expected": ["sightings", "results", "checks"]})]
@@ -537,6 +572,90 @@ def test_pydantic_refusals_carry_codes_and_structured_params(api):
     site = c.post("/api/v1/sites", headers={**sup, "Content-Type": "application/json"}, content=b'{"name": }')
     assert [(code, params) for _, code, params in _details(site)] == [
         ("request.json_invalid", {"problem": {"code": "json.expecting_value", "params": {}}})]
+
+
+def _reason(code: str) -> dict:
+    return {"reason": {"code": code, "params": {}}}
+
+
+def test_date_and_instant_refusals_say_why_as_a_nested_reason(api):
+    """A sighting's ``utc`` and a campaign's dates refused by pydantic name speedate's reason as
+    a nested datetime.* code (a time part's own reason, not the date fallback's "extra
+    characters"); an instant without a UTC offset is request.timezone (StarCal requires one)."""
+    h, sup = api.h("observer"), api.h("supervisor")
+    c = api.client
+    session = c.post("/api/v1/sessions", headers=h, json={"method": "arc_length"})
+    assert session.status_code == 201, session.text
+    url = f"/api/v1/sessions/{session.json()['id']}/sightings"
+    good = {"target": "Polaris", "utc": "2024-03-01T20:00:00Z", "azimuth_deg": 10.0, "elevation_deg": 40.0}
+    for utc, code, params in (
+            ("2024-13-01T00:00:00Z", "type.datetime", _reason("datetime.month_range")),
+            ("2024-01-32T00:00:00Z", "type.datetime", _reason("datetime.day_range")),
+            ("2024-01-01T25:00:00Z", "type.datetime", _reason("datetime.hour_range")),
+            ("2024-01-01T23:60:00Z", "type.datetime", _reason("datetime.minute_range")),
+            ("2024-01-01T00:00:00Zjunk", "type.datetime", _reason("datetime.extra_characters")),
+            ("2024-01", "type.datetime", _reason("datetime.too_short")),
+            ("2024-01-01T00:00:00+24:00", "type.datetime", _reason("datetime.offset_range")),
+            ("2024-01-01T00:00:00*01:00", "type.datetime", _reason("datetime.offset_sign")),
+            ("2024-01-01T00:00:00", "request.timezone", {})):
+        answer = c.post(url, headers=h, json={**good, "utc": utc})
+        assert _details(answer) == [("utc", code, params)], (utc, answer.text)
+        if code == "type.datetime":
+            reason = render(params["reason"]["code"], {})
+            assert answer.json()["detail"][0]["message"] == (
+                f"Input should be a valid datetime in ISO 8601 (e.g. 2024-03-01T21:15:30Z): {reason}")
+    # a session's start (the other UtcInstant of a request) and a campaign's calendar dates
+    started = c.post("/api/v1/sessions", headers=h, json={"method": "arc_length",
+                                                          "started_at": "2024-03-01T21:15:30Zjunk"})
+    assert _details(started) == [("started_at", "type.datetime", _reason("datetime.extra_characters"))]
+    for starts_on, params in (("2024-13-01", _reason("datetime.month_range")),
+                              ("2024-01-32", _reason("datetime.day_range")),
+                              ("2024-1", _reason("datetime.too_short")),
+                              ("2024/01/01", _reason("datetime.date_separator"))):
+        campaign = c.post("/api/v1/campaigns", headers=sup, json={"name": "c", "starts_on": starts_on})
+        assert _details(campaign) == [("starts_on", "type.date", params)], starts_on
+    # no text at all (a list): no reason, the format alone
+    listed = c.post("/api/v1/campaigns", headers=sup, json={"name": "c", "starts_on": ["2024-01-01"]})
+    assert _details(listed) == [("starts_on", "type.date_format", {})]
+
+
+#: an input that makes pydantic-core (speedate) give each reason: the table is the real one
+REASON_INPUTS = {
+    "datetime.too_short": "2024-01-01T00:0", "datetime.extra_characters": "2024-01-01T00:00:00Z x",
+    "datetime.date_separator": "2024/01/01T00:00:00Z", "datetime.date_time_separator": "2024-01-01x00:00:00Z",
+    "datetime.time_separator": "2024-01-01T00-00-00Z", "datetime.year_character": "20x4-01-01T00:00:00Z",
+    "datetime.month_character": "2024-0x-01T00:00:00Z", "datetime.day_character": "2024-01-0xT00:00:00Z",
+    "datetime.hour_character": "2024-01-01Tx0:00:00Z", "datetime.minute_character": "2024-01-01T00:x0:00Z",
+    "datetime.second_character": "2024-01-01T00:00:x0Z", "datetime.fraction_missing": "2024-01-01T00:00:00.Z",
+    "datetime.offset_sign": "2024-01-01T00:00:00*01:00", "datetime.offset_hour": "2024-01-01T00:00:00+x1:00",
+    "datetime.offset_minute": "2024-01-01T00:00:00+01",
+    "datetime.offset_minute_range": "2024-01-01T00:00:00+01:60",
+    "datetime.offset_range": "2024-01-01T00:00:00+24:00", "datetime.month_range": "2024-13-01T00:00:00Z",
+    "datetime.day_range": "2023-02-29T00:00:00Z", "datetime.hour_range": "2024-01-01T24:00:00Z",
+    "datetime.minute_range": "2024-01-01T23:60:00Z", "datetime.second_range": "2024-01-01T23:59:60Z",
+    "datetime.year_zero": "0000-01-01",
+}
+
+
+def test_every_reason_of_the_table_is_one_pydantic_gives():
+    """Each speedate text of datetext.REASON_CODES comes out of today's pydantic for a real
+    input (a changed wording fails here, not silently as "no reason"); an unknown text gives no
+    reason and the code without one."""
+    from pydantic import TypeAdapter, ValidationError
+    from starcal.datetext import REASON_CODES
+    from starcal.exchange import UtcInstant, pydantic_problem
+
+    assert set(REASON_INPUTS) == set(REASON_CODES.values())
+    adapter = TypeAdapter(UtcInstant)
+    for code, text in REASON_INPUTS.items():
+        with pytest.raises(ValidationError) as caught:
+            adapter.validate_python(text)
+        problem = pydantic_problem(caught.value.errors()[0], "utc")
+        assert (problem.code, problem.params) == ("type.datetime", _reason(code)), text
+    for kind, code in (("datetime_parsing", "type.datetime_format"), ("date_parsing", "type.date_format"),
+                       ("datetime_from_date_parsing", "type.datetime_format")):
+        odd = pydantic_problem({"type": kind, "ctx": {"error": "a newer wording"}, "input": "x"}, "f")
+        assert (odd.code, odd.params, odd.message) == (code, {}, render(code, {}))
 
 
 def test_file_parsers_name_line_field_and_columns(api, data_dir, tmp_path):

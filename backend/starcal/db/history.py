@@ -301,5 +301,6 @@ def campaign_titles(db: Session, ids: Iterable[int]) -> dict[int, str]:
 def facet_counts(db: Session) -> list[tuple[int | None, int, int | None, int]]:
     """``(instrument_id, observer_id, site_id, n sessions)`` of every combination that has sessions."""
     S = ObservationSession
-    return list(db.execute(select(S.instrument_id, S.observer_id, S.site_id, func.count())
-                           .group_by(S.instrument_id, S.observer_id, S.site_id)).tuples())
+    rows = db.execute(select(S.instrument_id, S.observer_id, S.site_id, func.count())
+                      .group_by(S.instrument_id, S.observer_id, S.site_id))
+    return [(instrument_id, observer_id, site_id, n) for instrument_id, observer_id, site_id, n in rows]

@@ -35,7 +35,7 @@ def list_rows(db: Session, model: type[Register]) -> Sequence[Register]:
 
 def names_with_ids(db: Session, model: NamedTable) -> list[tuple[int, str]]:
     """``(id, name)`` of every row of a named register (sites, base points, catalogs, campaigns)."""
-    return [(row_id, name) for row_id, name in db.execute(select(model.id, model.name)).tuples()]
+    return [(row_id, name) for row_id, name in db.execute(select(model.id, model.name))]
 
 
 def campaign_by_name(db: Session, name: str) -> m.Campaign | None:

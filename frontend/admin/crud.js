@@ -38,6 +38,40 @@ export function deleteButton(url, id, done) {
 }
 
 /**
+ * Open the form of a register's "New" (``record`` null: POST ``path``) or a row's "Edit"
+ * (PATCH ``path``/id, only the changed fields) in ``slot``, its first field focused; the
+ * server's refusals are shown at the fields they name. ``saved(row)`` runs after the server
+ * took it (redraw the list, say what was done).
+ * @param {HTMLElement} slot
+ * @param {{prefix: string, path: string, specs: import("./forms.js").FieldSpec[], record?: object | null,
+ *   validate?: (values: object, mode: string, record: object | null) => Array<{field: string, key: string, params?: object}>,
+ *   saved: (row: object) => Promise<void>}} options
+ */
+export function openForm(slot, { prefix, path, specs, record = null, validate, saved }) {
+  const mode = record ? "edit" : "create";
+  const form = buildForm({
+    prefix, specs, record, mode, validate,
+    onCancel: () => slot.replaceChildren(),
+    onSubmit: async (body) => {
+      const row = record
+        ? await api(`${path}/${record.id}`, { method: "PATCH", body })
+        : await api(path, { method: "POST", body });
+      await saved(row);
+    },
+  });
+  if (record) form.prepend(el("h3", {}, `${t("admin.edit")} #${record.id}`));
+  slot.replaceChildren(form);
+  const first = /** @type {HTMLElement | null} */ (form.querySelector("input, select, textarea"));
+  if (first) first.focus();
+  return form;
+}
+
+/** An "Edit" button of a row (class ``edit``, ``data-id``): ``onclick`` opens its form. */
+export function editButton(id, onclick) {
+  return el("button", { type: "button", class: "secondary edit", dataset: { id: String(id) }, onclick }, t("admin.edit"));
+}
+
+/**
  * res: {key, path, title, columns: [name | {name, render}], specs: (ctx) => [...],
  *       canCreate(role), canEdit(role), canDelete?(role), validate?, intro?}
  * ctx: {user, role, lists} (lists: the other registers, loaded once for the selects)
@@ -50,27 +84,17 @@ export async function renderRegister(section, res, ctx) {
   const mayEdit = res.canEdit(ctx.role);
   const mayDelete = Boolean(res.canDelete && res.canDelete(ctx.role));
 
-  const open = (record) => {
-    const mode = record ? "edit" : "create";
-    const form = buildForm({
-      prefix: res.key, specs: res.specs(ctx, mode), record, mode, validate: res.validate,
-      onCancel: () => slot.replaceChildren(),
-      onSubmit: async (body) => {
-        const saved = record
-          ? await api(`${res.path}/${record.id}`, { method: "PATCH", body })
-          : await api(res.path, { method: "POST", body });
-        await renderRegister(section, res, ctx); // a fresh section: the form and old status go
-        const msg = document.getElementById(`status-${res.key}`);
-        msg.textContent = record ? t("admin.saved") : t("admin.created", { id: saved.id });
-        msg.dataset.id = String(saved.id);
-        if (res.after) await res.after(saved, ctx);
-      },
-    });
-    if (record) form.prepend(el("h3", {}, `${t("admin.edit")} #${record.id}`));
-    slot.replaceChildren(form);
-    const first = form.querySelector("input, select, textarea");
-    if (first) first.focus();
-  };
+  const open = (record) => openForm(slot, {
+    prefix: res.key, path: res.path, specs: res.specs(ctx, record ? "edit" : "create"), record,
+    validate: res.validate,
+    saved: async (saved) => {
+      await renderRegister(section, res, ctx); // a fresh section: the form and old status go
+      const msg = document.getElementById(`status-${res.key}`);
+      msg.textContent = record ? t("admin.saved") : t("admin.created", { id: saved.id });
+      msg.dataset.id = String(saved.id);
+      if (res.after) await res.after(saved, ctx);
+    },
+  });
 
   const columns = res.columns.map((c) => (typeof c === "string" ? { name: c } : c));
   const head = el("tr", {}, el("th", {}, t("admin.id")),
@@ -80,8 +104,7 @@ export async function renderRegister(section, res, ctx) {
     el("td", { class: "num" }, String(row.id)),
     columns.map((c) => el("td", { dataset: { field: c.name } }, c.render ? c.render(row, ctx) : cell(c.name, row[c.name], ctx))),
     mayEdit || mayDelete ? el("td", { class: "row-actions" },
-      mayEdit ? el("button", { type: "button", class: "secondary edit", dataset: { id: String(row.id) },
-        onclick: () => open(row) }, t("admin.edit")) : null,
+      mayEdit ? editButton(row.id, () => open(row)) : null,
       mayDelete ? " " : null,
       mayDelete ? deleteButton(`${res.path}/${row.id}`, row.id, async () => {
         await renderRegister(section, res, ctx);

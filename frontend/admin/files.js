@@ -1,15 +1,18 @@
 // Star catalogs and IERS uploads: a file read in the browser and sent as text (the API takes
-// JSON {content, ...}), and the lists the server keeps. Uploading, making a catalog the default
-// (PATCH is_default) and deleting an unused one are a supervisor's; putting an earlier IERS
+// JSON {content, ...}), and the lists the server keeps. Uploading, renaming or describing a
+// catalog (Edit: PATCH name, description), making it the default (PATCH is_default) and
+// deleting an unused one are a supervisor's; putting an earlier IERS
 // upload back in use is an admin's (POST /api/v1/eop/{id}/activate).
 import { api, el, t } from "../review/common.js";
-import { deleteButton } from "./crud.js";
+import { deleteButton, editButton, openForm } from "./crud.js";
 import { buildForm } from "./forms.js";
 import { problems } from "./servererrors.js";
 import { enumText, mjdDate, put, utc } from "./show.js";
 
 const MAX_BYTES = 5_000_000; // the server's body limit is 5 MiB, the JSON quoting included
 const NAME = /^[A-Za-z0-9_.-]+$/;
+const CATALOG_NAME = { name: "name", type: "text", required: true, maxLength: 100, pattern: NAME, patternChars: "_ . -" };
+const CATALOG_DESCRIPTION = { name: "description", type: "textarea", maxLength: 2000, wide: true };
 
 /** A name the API accepts made from a file's name ("os bsc (v2).utf8" → "os_bsc_v2"). */
 export function plainName(fileName) {
@@ -36,9 +39,9 @@ export async function renderCatalogs(section, ctx) {
       prefix: "catalogs", mode: "create",
       specs: [
         { name: "content", type: "file", required: true, maxBytes: MAX_BYTES, label: "admin.f.file", accept: ".csv,.utf8,.txt,.dat,text/*" },
-        { name: "name", type: "text", required: true, maxLength: 100, pattern: NAME, patternChars: "_ . -" },
+        CATALOG_NAME,
         { name: "format", type: "select", required: true, default: "csv", options: () => ["csv", "os-bsc"].map((f) => [f, enumText("format", f)]) },
-        { name: "description", type: "textarea", maxLength: 2000, wide: true },
+        CATALOG_DESCRIPTION,
       ],
       onCancel: () => slot.replaceChildren(),
       onSubmit: async (_body, values) => {
@@ -68,6 +71,11 @@ export async function renderCatalogs(section, ctx) {
     msg.textContent = t(key, { name: r.name, id: r.id });
     msg.dataset.id = String(r.id);
   };
+  // Edit: the name and description (PATCH sends only what changed; a taken name is refused at the field)
+  const edit = (r) => editButton(r.id, () => openForm(slot, {
+    prefix: "catalogs", path: "/api/v1/catalogs", specs: [CATALOG_NAME, CATALOG_DESCRIPTION], record: r,
+    saved: (row) => done("admin.catalogs.saved", row),
+  }));
   const makeDefault = (r) => {
     const b = el("button", { type: "button", class: "secondary make-default", dataset: { id: String(r.id) } },
       t("admin.catalogs.make_default"));
@@ -93,7 +101,7 @@ export async function renderCatalogs(section, ctx) {
     el("td", { dataset: { field: "is_default" } }, r.is_default ? el("span", { class: "status-badge approved" }, t("admin.yes")) : t("admin.no")),
     el("td", {}, r.description || t("admin.not_set")),
     el("td", {}, utc(r.created_at)),
-    may ? el("td", { class: "row-actions" }, r.is_default ? null : makeDefault(r), " ",
+    may ? el("td", { class: "row-actions" }, edit(r), " ", r.is_default ? null : makeDefault(r), " ",
       r.is_default || builtin(r) ? null : deleteButton(`/api/v1/catalogs/${r.id}`, r.id, () => done("admin.deleted", r))) : null));
   put(section, head("admin.sec.catalogs", "new-catalogs", may ? open : null),
     el("p", { class: "muted" }, t("admin.catalogs.intro")), status, slot,

@@ -7,6 +7,11 @@ from review_seed import sign_in
 
 ADMIN = ("admin", ADMIN_PASSWORD)
 PHONE = {"width": 390, "height": 844}
+#: the visible controls (buttons, fields, links) under 44 px high, as "id or text: height"
+SMALL = """[...document.querySelectorAll("button, select, input, textarea, a[href]")]
+  .filter((e) => { const r = e.getBoundingClientRect();
+                   return r.width > 0 && r.height > 0 && r.height < 44; })
+  .map((e) => `${e.id || e.textContent.trim().slice(0, 30)}: ${e.getBoundingClientRect().height}px`)"""
 
 
 def open_admin(page, section: str, user: tuple[str, str] = ADMIN, lang: str | None = None) -> None:

@@ -9,7 +9,7 @@ import uuid
 
 import httpx
 import pytest
-from admin_ui import ADMIN, fill, open_admin, submit
+from admin_ui import ADMIN, PHONE, SMALL, fill, no_sideways_overflow, open_admin, submit
 from astropy.time import Time
 from astropy.utils import iers
 from e2e_support import LANDSCAPE, wait_js
@@ -199,3 +199,88 @@ def test_make_a_catalog_the_default_and_delete_an_unused_one(new_context, api_cl
     finally:  # the other tests' sessions get the default they had
         for cat_id in default_before:
             api_client.patch(f"/api/v1/catalogs/{cat_id}", json={"is_default": True}).raise_for_status()
+
+
+def test_rename_and_describe_a_catalog_and_a_taken_name_is_refused_at_the_field(new_context, api_client,
+                                                                               make_user, test_output):
+    """Edit on a catalog row renames and describes it (the REST GET then says the same); the
+    form fits a tablet and a phone with 44 px controls; a name another catalog has is refused
+    (409 registers.catalog_exists) at the name field, in zh-CN from its code; a null name (422
+    registers.null_required, sent past the browser's check) is shown at the field too."""
+    csv = "hip,name,ra_deg,dec_deg,mag\n11767,Polaris,37.95456067,89.26410897,1.97\n"
+    tag = uuid.uuid4().hex[:6]
+    first, second = [api_client.post("/api/v1/catalogs", json={
+        "name": f"{n}_{tag}", "format": "csv", "content": csv, "description": f"{n} as uploaded"}).json()
+        for n in ("first", "second")]
+    out = test_output / "admin"
+    out.mkdir(exist_ok=True)
+    supervisor = make_user("supervisor")
+    page = new_context(viewport=LANDSCAPE).new_page()
+    open_admin(page, "catalogs", supervisor)
+    tr = f"#list-catalogs tr[data-id='{first['id']}']"
+    page.click(f"{tr} button.edit")
+    page.wait_for_selector("#form-catalogs[data-mode='edit']")
+    assert page.input_value("#f-catalogs-name") == first["name"]
+    assert page.input_value("#f-catalogs-description") == "first as uploaded"
+    assert page.locator("#f-catalogs-content, #f-catalogs-format").count() == 0  # the file stays as it is
+    assert page.evaluate(SMALL) == []
+    page.screenshot(path=str(out / "catalog-edit-tablet.png"), full_page=True)
+    renamed = f"renamed_{tag}"
+    fill(page, "catalogs", {"name": renamed, "description": "Bright stars for the pier, 2026"})
+    assert submit(page, "catalogs") == first["id"]
+    assert page.inner_text("#status-catalogs") == f"Catalog {renamed} saved."
+    assert page.inner_text(f"{tr} td[data-field='name']") == renamed
+    got = api_client.get(f"/api/v1/catalogs/{first['id']}").json()
+    assert (got["name"], got["description"]) == (renamed, "Bright stars for the pier, 2026")
+    assert got["n_stars"] == 1 and got["is_default"] == first["is_default"]
+
+    # a 422 from the server (a null name: the browser's own check never sends one) at the field
+    def null_name(route):
+        if route.request.method == "PATCH":
+            route.continue_(post_data='{"name": null}')
+        else:
+            route.continue_()
+
+    page.route(f"**/api/v1/catalogs/{first['id']}", null_name)
+    page.click(f"{tr} button.edit")
+    page.fill("#f-catalogs-name", f"other_{tag}")
+    page.click("#save-catalogs")
+    page.wait_for_selector("#form-catalogs[data-state='refused']")
+    cleared = page.inner_text("#f-catalogs-name-err")
+    assert cleared.startswith("Name: name cannot be cleared"), cleared
+    assert page.get_attribute("#f-catalogs-name", "aria-invalid") == "true"
+    page.unroute(f"**/api/v1/catalogs/{first['id']}")
+    assert api_client.get(f"/api/v1/catalogs/{first['id']}").json()["name"] == renamed
+
+    # a phone: the edit form fits, its controls are 44 px
+    phone = new_context(viewport=PHONE).new_page()
+    open_admin(phone, "catalogs", supervisor)
+    phone.click(f"{tr} button.edit")
+    phone.wait_for_selector("#form-catalogs[data-mode='edit']")
+    width, viewport = no_sideways_overflow(phone)
+    assert width <= viewport, f"{width} px wide in {viewport} px"
+    assert phone.evaluate(SMALL) == []
+    phone.screenshot(path=str(out / "catalog-edit-phone.png"), full_page=True)
+
+    # zh-CN: the other catalog given the taken name is refused at its name field, from the code
+    zh = new_context(viewport=LANDSCAPE, locale="zh-CN").new_page()
+    open_admin(zh, "catalogs", supervisor, lang="zh-CN")
+    other = f"#list-catalogs tr[data-id='{second['id']}']"
+    assert zh.inner_text(f"{other} button.edit") == "编辑"
+    zh.click(f"{other} button.edit")
+    zh.wait_for_selector("#form-catalogs[data-mode='edit']")
+    zh.fill("#f-catalogs-name", renamed)
+    answer = []
+    zh.on("response", lambda r: answer.append(r) if r.request.method == "PATCH" else None)
+    zh.click("#save-catalogs")
+    zh.wait_for_selector("#form-catalogs[data-state='refused']")
+    assert answer and answer[0].status == 409
+    detail = answer[0].json()["detail"]
+    assert [(d["field"], d["code"], d["params"]) for d in detail] == [
+        ("name", "registers.catalog_exists", {"other": renamed})]
+    msg = zh.inner_text("#f-catalogs-name-err")
+    assert msg == f"名称：已存在名为 '{renamed}' 的星表（名称按 Unicode NFKC 规范化后比较）", msg
+    assert zh.get_attribute("#f-catalogs-name", "aria-invalid") == "true"
+    assert "exists" not in zh.inner_text("#form-catalogs")
+    zh.screenshot(path=str(out / "catalog-rename-taken-zh-CN.png"), full_page=True)
+    assert api_client.get(f"/api/v1/catalogs/{second['id']}").json()["name"] == second["name"]

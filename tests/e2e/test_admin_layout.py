@@ -6,7 +6,7 @@ here, in the page's language; after one visit the service worker opens the page 
 from __future__ import annotations
 
 import pytest
-from admin_ui import ADMIN, PHONE, go, no_sideways_overflow, open_admin
+from admin_ui import ADMIN, PHONE, SMALL, go, no_sideways_overflow, open_admin
 from e2e_support import LANDSCAPE, wait_js
 from png_pixels import brightness
 
@@ -16,10 +16,6 @@ pytestmark = pytest.mark.browser
 SECTIONS = [("instruments", "instruments"), ("sites", "sites"), ("base-points", "base_points"),
             ("campaigns", "campaigns"), ("users", "users"), ("keys", "keys"), ("catalogs", "catalogs"),
             ("eop", "eop")]
-SMALL = """[...document.querySelectorAll("button, select, input, textarea, a[href]")]
-  .filter((e) => { const r = e.getBoundingClientRect();
-                   return r.width > 0 && r.height > 0 && r.height < 44; })
-  .map((e) => `${e.id || e.textContent.trim().slice(0, 30)}: ${e.getBoundingClientRect().height}px`)"""
 #: test_night_mode.py's limits (of 255)
 MAX_GREEN_BLUE = 40
 MAX_RED = 200

@@ -113,7 +113,7 @@ export const SERVER_MESSAGES = {
     "datetime.second_character": "秒数含有非数字字符",
     "datetime.second_range": "秒应在 0–59 之间",
     "datetime.time_separator": "时、分、秒之间应以 ':' 分隔",
-    "datetime.too_short": "太短：日期或时间缺少某一部分",
+    "datetime.too_short": "太短（日期或时间缺少某一部分）",
     "datetime.year_character": "年份含有非数字字符",
     "datetime.year_zero": "不存在 0 年",
     "db.conflict": "与已存记录冲突（名称、出厂编号或 client_id 已被使用，或引用了不存在的记录）",

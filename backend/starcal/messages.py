@@ -222,7 +222,7 @@ MESSAGES: dict[str, str] = {
     "datetime.second_character": "the second has a character that is not a digit",
     "datetime.second_range": "second out of range 0–59",
     "datetime.time_separator": "hours, minutes and seconds are separated by ':'",
-    "datetime.too_short": "too short: a part of the date or time is missing",
+    "datetime.too_short": "too short (a part of the date or time is missing)",
     "datetime.year_character": "the year has a character that is not a digit",
     "datetime.year_zero": "year 0 does not exist",
     "db.conflict": (

@@ -10,13 +10,15 @@ table) in headless Chromium three times in one browser profile:
 - offline: the same page with the network off (served by the service worker alone).
 
 Each time from navigation start to the page's ``body[data-ready='1']`` and its charts drawn,
-with the bytes the page received over the network (CDP encodedDataLength; answers the service
-worker gives from its cache are counted as 0). The emulated link is applied to the page and to
-the service worker's own fetches (both CDP targets), so a network-first answer of the worker
-pays the link too. Printed: the median of the runs and each run's time, and the requests of
-the last repeat visit that were not answered from the worker's Cache Storage (CDP
-``serviceWorkerResponseSource``; the page's two data requests are expected there, no static
-file). Goal (issue 13): first load <= 6 s, repeat <= 1 s, offline after one visit.
+with the bytes received over the network (CDP encodedDataLength of the page's requests and of
+the service worker's own fetches; answers the worker gives from its cache are counted as 0).
+The emulated link is applied to the page and to the service worker's own fetches (both CDP
+targets), so a network-first answer of the worker pays the link too. Printed: the median of
+the runs and each run's time, and the requests of the last repeat visit that were not answered
+from the worker's Cache Storage (CDP ``serviceWorkerResponseSource``; the page's two data
+requests are expected there, no static file). Goal (issue 13): first load <= 6 s, repeat
+<= 1 s, offline after one visit. ``run_once``, ``report`` and the server are shared with
+bench/review_dashboard_load.py (the history dashboard and report pages).
 
     python bench/review_first_load.py [--runs 3]
 """
@@ -33,6 +35,7 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+from urllib.parse import urlsplit
 
 import httpx
 from serving import wait_until_up
@@ -101,12 +104,21 @@ class Link:
         self.source: dict[str, str] = {}  # request id → "cache-storage" (the worker's cache) / "network"
         self.conditions = LINK
         self.attached: dict[str, str] = {}  # worker target id → session id
+        self.browser.on("Target.receivedMessageFromTarget", self._from_worker)
+
+    def _from_worker(self, ev: dict) -> None:
+        """The worker's own network fetches (network-first data on a repeat visit) count too."""
+        msg = json.loads(ev["message"])
+        if msg.get("method") == "Network.loadingFinished":
+            self.bytes += int(msg["params"].get("encodedDataLength") or 0)
 
     def _finished(self, ev: dict) -> None:
         self.bytes += int(ev.get("encodedDataLength") or 0)
 
     def _sent(self, ev: dict) -> None:
-        self.sent.setdefault(ev["requestId"], "/" + ev["request"]["url"].split("//", 1)[1].split("/", 1)[1])
+        u = urlsplit(ev["request"]["url"])
+        if u.netloc:  # not data: and blob: URLs (plotly's images), which never reach a network
+            self.sent.setdefault(ev["requestId"], u.path + (f"?{u.query}" if u.query else ""))
 
     def _answered(self, ev: dict) -> None:
         r = ev["response"]
@@ -142,7 +154,12 @@ class Link:
             self._to_worker(sid, "Network.emulateNetworkConditions", conditions)
 
 
-def load(page, link: Link, url: str) -> tuple[float, int]:
+#: the session page has drawn: its results' charts
+SESSION_DRAWN = "#results-section .js-plotly-plot .main-svg"
+
+
+def load(page, link: Link, url: str, drawn: str = SESSION_DRAWN) -> tuple[float, int]:
+    """(seconds from navigation to ``body[data-ready='1']`` and ``drawn`` shown, bytes received)."""
     link.reset()
     t0 = time.perf_counter()
     page.goto(url, wait_until="commit", timeout=120_000)
@@ -151,12 +168,13 @@ def load(page, link: Link, url: str) -> tuple[float, int]:
     except Exception:
         print(page.inner_text("body")[:2000], file=sys.stderr)
         raise
-    page.wait_for_selector("#results-section .js-plotly-plot .main-svg", timeout=120_000)
+    page.wait_for_selector(drawn, timeout=120_000)
     return time.perf_counter() - t0, link.bytes
 
 
-def run_once(url: str, token: str, sid: int) -> dict:
-    page_url = f"{url}/review/session.html?id={sid}"
+def run_once(url: str, token: str, path: str, drawn: str = SESSION_DRAWN) -> dict:
+    """First load, repeat visit and offline of the review page at ``path`` (one browser profile)."""
+    page_url = f"{url}{path}"
     with sync_playwright() as p:
         browser = p.chromium.launch(executable_path=CHROMIUM, args=ARGS, headless=True)
         # signed in already (the token where both apps keep it), so the page goes straight to its data
@@ -167,7 +185,7 @@ def run_once(url: str, token: str, sid: int) -> dict:
         page = ctx.new_page()
         link = Link(browser, page)
         link.apply(LINK)
-        first = load(page, link, page_url)
+        first = load(page, link, page_url, drawn)
         # the service worker installs after the first load (shell, review pages, plotly.js)
         deadline = time.monotonic() + 120
         while not ctx.service_workers and time.monotonic() < deadline:
@@ -178,15 +196,31 @@ def run_once(url: str, token: str, sid: int) -> dict:
         while not page.evaluate(controlled) and time.monotonic() < deadline:
             time.sleep(0.2)
         time.sleep(2)
-        repeat = load(page, link, page_url)
+        repeat = load(page, link, page_url, drawn)
         asked, network = link.from_network()
         ctx.set_offline(True)
         link.apply(NO_LINK)
-        offline = load(page, link, page_url)
+        offline = load(page, link, page_url, drawn)
         workers = len(link.attached)
         browser.close()
     return {"first": first, "repeat": repeat, "offline": offline, "workers": workers,
             "repeat_asked": asked, "repeat_network": network}
+
+
+def report(title: str, runs: list[dict]) -> None:
+    """Print the medians of :func:`run_once`'s runs, each run, and the last repeat visit's
+    requests that the network answered."""
+    print(f"{title} at 2 Mbit/s, 150 ms RTT ({len(runs)} runs, median; goal first <= 6 s, "
+          "repeat <= 1 s, offline after one visit)")
+    print(f"  service worker targets on the emulated link too: {min(r['workers'] for r in runs)}")
+    for kind in ("first", "repeat", "offline"):
+        secs = statistics.median(r[kind][0] for r in runs)
+        kb = statistics.median(r[kind][1] for r in runs) / 1e3
+        each = ", ".join(f"{r[kind][0]:.2f}" for r in runs)
+        print(f"  {kind:8s} {secs:6.2f} s   {kb:9.1f} kB over the network   (runs: {each} s)")
+    last = runs[-1]
+    print(f"  repeat visit: {last['repeat_asked']} requests, answered by the network (not the worker's "
+          f"cache): {', '.join(last['repeat_network']) or 'none'}")
 
 
 def main() -> None:
@@ -209,21 +243,11 @@ def main() -> None:
             sizes = [f"{len(a.content) / 1e3:.1f} kB ({a.num_bytes_downloaded / 1e3:.1f} kB on the wire)"
                      for a in answers]
             print(f"the page's two API answers: {sizes[0]} and {sizes[1]}")
-            runs = [run_once(url, token, sid) for _ in range(args.runs)]
+            runs = [run_once(url, token, f"/review/session.html?id={sid}") for _ in range(args.runs)]
         finally:
             proc.terminate()
             proc.wait(timeout=30)
-    print(f"session review page at 2 Mbit/s, 150 ms RTT ({args.runs} runs, median; goal first <= 6 s, "
-          "repeat <= 1 s, offline after one visit)")
-    print(f"  service worker targets on the emulated link too: {min(r['workers'] for r in runs)}")
-    for kind in ("first", "repeat", "offline"):
-        secs = statistics.median(r[kind][0] for r in runs)
-        kb = statistics.median(r[kind][1] for r in runs) / 1e3
-        each = ", ".join(f"{r[kind][0]:.2f}" for r in runs)
-        print(f"  {kind:8s} {secs:6.2f} s   {kb:9.1f} kB over the network   (runs: {each} s)")
-    last = runs[-1]
-    print(f"  repeat visit: {last['repeat_asked']} requests, answered by the network (not the worker's "
-          f"cache): {', '.join(last['repeat_network']) or 'none'}")
+    report("session review page", runs)
     naive = 4_815_814 * 8 / 2_000_000  # the full plotly.min.js sent uncompressed, as before issue 13
     print(f"  (the naive way, the full plotly.min.js uncompressed: {naive:.1f} s for it alone; "
           f"first load / that = {statistics.median(r['first'][0] for r in runs) / naive:.2f})")

@@ -4,8 +4,9 @@ Routers live in :mod:`starcal.api.routes`, one module per resource, each exposin
 ``router``; :data:`ROUTERS` lists them in order (add your module's name there). The
 static frontend (:func:`starcal.resources.frontend_dir` or ``settings.frontend_dir``) is mounted
 at ``/`` after the API, plotly.js from the plotly package at ``/vendor/plotly.min.js``
-(gzip-compressed, :mod:`.vendor_js`) and Swagger UI from the swagger-ui-bundle-v2 package
-under ``/vendor/swagger-ui`` (sites are offline: no CDN).
+(gzip-compressed once, :mod:`.vendor_js`) and Swagger UI from the swagger-ui-bundle-v2 package
+under ``/vendor/swagger-ui`` (sites are offline: no CDN). Every other answer of 1 kB or more,
+but a sign-in's token and a new station key, is gzip-compressed on the way out (:mod:`.compress`).
 """
 
 from __future__ import annotations
@@ -29,7 +30,7 @@ from ..config import Settings, get_settings
 from ..db.session import Database
 from . import errors, vendor_js
 from .body import BodyLimit
-from .compress import CompressReview
+from .compress import Compress
 from .headers import SecurityHeaders
 from .login import SignIn
 from .request_id import RequestId
@@ -195,7 +196,7 @@ def create_app(settings: Settings | None = None, database: Database | None = Non
     app.state.secret_key = secret_key(settings)
     app.state.sign_in = SignIn(settings)
     errors.install(app)
-    app.add_middleware(CompressReview)  # the review page's data (its one network wait on a repeat visit)
+    app.add_middleware(Compress)  # gzip for every answer of 1 kB or more but the credentials' (BREACH)
     app.add_middleware(BodyLimit, max_bytes=settings.max_body_bytes)
     app.add_middleware(SecurityHeaders)
     app.add_middleware(RequestId)  # outermost: every answer, and every log line, has an id

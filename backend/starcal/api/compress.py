@@ -1,28 +1,68 @@
-"""gzip for the session review page's data, ``GET /api/v1/review/sessions/{id}`` (ASGI middleware).
+"""gzip for every answer worth compressing, except the two that carry a secret (ASGI middleware).
 
-The bundle is the page's one sizeable network answer on a repeat visit (the service worker
-gives everything else from its cache): ~25 kB of JSON for a night of 16 sightings, ~5 kB
-gzip, ~80 ms less at 2 Mbit/s (issue 13, bench/review_first_load.py). Starlette's
-``GZipMiddleware`` does the work (``Content-Encoding: gzip``, ``Vary: Accept-Encoding``, only
-for clients that accept it and answers of at least ``minimum_size`` bytes). Only these answers:
-they carry no secret (no token) that compression beside reflected input could reveal (BREACH),
-and the other answers keep their measured cost.
+The review pages' history answers are the sizeable part of a visit over a slow site link
+(issue 13): one instrument's personal-equation history is ~0.3 MB of JSON for 5,000 sessions,
+all instruments' pointing history ~1.4 MB (≈ 6 s at 2 Mbit/s), and JSON of repeated keys and
+numbers shrinks 5–8× (bench/review_dashboard_load.py). One rule for every route: Starlette's
+``GZipMiddleware`` compresses an answer of at least :data:`MINIMUM_SIZE` bytes for a client
+whose ``Accept-Encoding`` names gzip (``Content-Encoding: gzip``; ``Vary: Accept-Encoding`` on
+every answer that size, compressed or not), streamed answers chunk by chunk (CSV and JSON
+exports too, without ``Content-Length``), and leaves alone answers that are already encoded
+(``/vendor/*.js``, gzip once per process: :mod:`.vendor_js`), partial ones (206) and images,
+fonts and archives. A gzip answer's strong ``ETag`` (the static files', ``/vendor/*.js``) is
+made weak (``W/"…"``, as nginx does): its bytes differ from the plain answer's, so the
+validator must not claim byte identity (RFC 9110 §8.8.1); ``If-None-Match`` compares weakly
+(StaticFiles, :mod:`.vendor_js`) and still answers 304.
+
+Not compressed: :data:`SECRET_ANSWERS`, the answers that show a credential (the bearer token of
+a sign-in, a new station key). Compression beside input an attacker chooses lets the attacker
+read a secret from answer sizes (BREACH); no other answer carries one — the bearer token and
+the station key travel in request headers only.
+
+:data:`COMPRESSLEVEL` was chosen by measuring (bench/review_dashboard_load.py on the 1.4 MB
+answer): level 1 costs ~5 ms of CPU and sends ~15 % more than level 6 (~16 ms); levels 7–9
+save < 1 % more for 2–5× the CPU. On a 2 Mbit/s link the bytes weigh far more than the CPU.
 """
 
 from __future__ import annotations
 
+from starlette.datastructures import MutableHeaders
 from starlette.middleware.gzip import GZipMiddleware
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-#: GET answers under this path are compressed
-PREFIX = "/api/v1/review/sessions/"
+#: zlib level: see the module's docstring for the measurement
+COMPRESSLEVEL = 6
+#: answers shorter than this go as they are (one TCP segment either way; gzip's header costs 18 bytes)
+MINIMUM_SIZE = 1000
+#: (method, path) of the answers that carry a credential: never compressed (BREACH)
+SECRET_ANSWERS = frozenset({
+    ("POST", "/api/v1/auth/token"),  # TokenOut.access_token
+    ("POST", "/api/v1/api-keys"),  # ApiKeyCreated.key, shown this once
+})
 
 
-class CompressReview:
-    def __init__(self, app, minimum_size: int = 1000, compresslevel: int = 6):
+def carries_secret(method: str, path: str) -> bool:
+    return (method.upper(), path.rstrip("/") or "/") in SECRET_ANSWERS
+
+
+class Compress:
+    """``GZipMiddleware`` for every HTTP answer except :data:`SECRET_ANSWERS`; a gzip answer's
+    strong ETag made weak."""
+
+    def __init__(self, app: ASGIApp, minimum_size: int = MINIMUM_SIZE, compresslevel: int = COMPRESSLEVEL):
         self.app = app
         self.gzip = GZipMiddleware(app, minimum_size=minimum_size, compresslevel=compresslevel)
 
-    async def __call__(self, scope, receive, send):
-        if scope["type"] == "http" and scope["method"] == "GET" and scope["path"].startswith(PREFIX):
-            return await self.gzip(scope, receive, send)
-        return await self.app(scope, receive, send)
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http" or carries_secret(scope["method"], scope["path"]):
+            return await self.app(scope, receive, send)
+
+        async def weak_etag(message: Message) -> None:
+            if message["type"] == "http.response.start":
+                headers = MutableHeaders(raw=message.setdefault("headers", []))
+                etag = headers.get("etag")
+                if etag and not etag.startswith("W/") and headers.get("content-encoding") == "gzip":
+                    headers["etag"] = f"W/{etag}"
+            await send(message)
+
+        await self.gzip(scope, receive, weak_etag)

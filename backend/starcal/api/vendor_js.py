@@ -5,7 +5,8 @@ partial bundle the review pages load: 1.19 MB, 0.39 MB gzip).
 The file is compressed once per process, in a background thread started with the app (so
 start-up does not wait), and kept in memory with its ETag. Clients that accept gzip get the
 compressed bytes with ``Content-Encoding: gzip``; every answer carries ``Vary:
-Accept-Encoding``, the ETag and ``Cache-Control``; ``If-None-Match`` answers 304.
+Accept-Encoding``, the ETag (weak, ``W/"…"``, on the gzip bytes) and ``Cache-Control``;
+``If-None-Match`` answers 304. (The app's :mod:`.compress` leaves these answers as they are.)
 """
 
 from __future__ import annotations
@@ -72,12 +73,13 @@ def compressed(path: Path) -> Compressed:
 def js_response(path: Path, request: Request) -> Response:
     c = compressed(path)
     headers = {"Cache-Control": CACHE_CONTROL, "ETag": c.etag, "Vary": "Accept-Encoding"}
-    if c.etag in [t.strip() for t in request.headers.get("if-none-match", "").split(",")]:
+    # weak comparison (RFC 9110 §13.1.2): the gzip answer's ETag is W/"…" (its bytes differ)
+    if c.etag in [t.strip().removeprefix("W/") for t in request.headers.get("if-none-match", "").split(",")]:
         return Response(status_code=304, headers=headers)
     accepts = request.headers.get("accept-encoding", "")
     if "gzip" in [part.split(";")[0].strip() for part in accepts.split(",")]:
         return Response(c.gz, media_type="application/javascript",
-                        headers={**headers, "Content-Encoding": "gzip"})
+                        headers={**headers, "ETag": f"W/{c.etag}", "Content-Encoding": "gzip"})
     return Response(c.raw, media_type="application/javascript", headers=headers)
 
 

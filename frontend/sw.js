@@ -12,7 +12,7 @@
 // Every file a review or admin page loads must be in SHELL or REVIEW (else a repeat visit
 // waits a round trip for it): tests/frontend/test_review_preload.py checks the lists.
 
-const CACHE = "starcal-field-v6";
+const CACHE = "starcal-field-v7";
 const SHELL = [
   "/", "/index.html", "/i18n.js", "/enums.js", "/servermessages.js", "/night-mode.js", "/css/field.css", "/manifest.webmanifest", "/icon.svg",
   "/js/app.js", "/js/api.js", "/js/angles.js", "/js/clock.js", "/js/outbox.js", "/js/sync.js",

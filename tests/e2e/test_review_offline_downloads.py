@@ -1,12 +1,14 @@
 """Review pages on a tablet: exports download for a signed-in supervisor (the token goes with
 the request; the file is saved), plotly.js travels gzip-compressed with Vary/ETag/caching
 headers (304 on revalidation), the service worker opens the review pages offline after one
-visit, every control and link is ≥ 44 px high, and the pages have a favicon."""
+visit (a repeat visit of the session page, the dashboard and the report asks the network for
+their data only), every control and link is ≥ 44 px high, and the pages have a favicon."""
 
 from __future__ import annotations
 
 import json
 from pathlib import Path
+from urllib.parse import urlsplit
 
 import httpx
 import pytest
@@ -54,35 +56,36 @@ def test_plotly_is_served_gzip_with_cache_headers(server_url, name):
         assert "MIT License" in httpx.get(f"{server_url}/vendor/LICENSE-plotly.js.txt").text
 
 
-def repeat_visit_asks_the_network_for_its_data_only(page, sid: int) -> None:
-    """The session page again, the service worker installed (issue 13: repeat visit <= 1 s at
-    150 ms round trip): every page, script, style and image comes from the worker's Cache
-    Storage, and the only answers from the network are the page's two data requests, each
-    asked once, by review/early.js (ahead of plotly.js and the module graph, not after them)."""
+def repeat_visit_asks_the_network_for_its_data_only(page, path: str, drawn: str, data: set[str]) -> None:
+    """The review page at ``path`` again, the service worker installed (issue 13: repeat visit
+    <= 1 s at 150 ms round trip): every page, script, style and image comes from the worker's
+    Cache Storage, and the only answers from the network are the page's data requests
+    (``data``, paths with their query), each asked once, by review/early.js (ahead of plotly.js
+    and the module graph, not after them: the page took early.js's answers)."""
     cdp = page.context.new_cdp_session(page)
     sent: dict[str, dict] = {}
     answered: dict[str, dict] = {}
     cdp.on("Network.requestWillBeSent", lambda e: sent.setdefault(e["requestId"], e))
     cdp.on("Network.responseReceived", lambda e: answered.setdefault(e["requestId"], e))
     cdp.send("Network.enable")
-    page.goto(f"/review/session.html?id={sid}")
+    page.goto(path)
     page.wait_for_selector("body[data-ready='1']", timeout=60_000)
-    page.wait_for_selector("#results-section .js-plotly-plot .main-svg")
+    page.wait_for_selector(drawn)
     cdp.detach()
-    data = {f"/api/v1/review/sessions/{sid}", f"/api/v1/history/sessions/{sid}"}
     seen = []
     for rid, e in sent.items():
-        path = e["request"]["url"].split("//", 1)[1].split("/", 1)[1]
-        path = "/" + path.split("?", 1)[0] if e["type"] != "Document" else "/" + path
+        u = urlsplit(e["request"]["url"])
+        if not u.netloc:  # data: and blob: URLs (plotly's) never reach a network
+            continue
         r = answered.get(rid, {}).get("response", {})
         source = r.get("serviceWorkerResponseSource") if r.get("fromServiceWorker") else "network"
-        seen.append((path, source, e))
+        seen.append((u.path + (f"?{u.query}" if u.query else ""), source, e))
     print("repeat visit:", [(p, s) for p, s, _ in seen])
-    assert any(p.startswith("/review/session.html") for p, _, _ in seen) and len(seen) >= 20
+    assert any(p == path for p, _, _ in seen) and len(seen) >= 20
     static = [(p, s) for p, s, _ in seen if not p.startswith("/api/")]
     assert [x for x in static if x[1] != "cache-storage"] == [], "static files that waited on the network"
     asked = sorted(p for p, _, _ in seen if p.startswith("/api/"))
-    assert asked == sorted(data), "the repeat visit's API requests: the page's two data requests, once each"
+    assert asked == sorted(data), "the repeat visit's API requests: the page's data requests, once each"
     for p, source, e in seen:
         if p in data:
             frames = (e.get("initiator", {}).get("stack") or {}).get("callFrames") or [{}]
@@ -99,7 +102,9 @@ def test_exports_download_with_the_token_and_pages_open_offline(new_context, see
     sign_in(page, f"/review/session.html?id={sid}", seeded.supervisor)
     assert page.evaluate("document.querySelector('link[rel=icon]').href").endswith("/icon.svg")
     assert page.evaluate(SMALL) == []
-    repeat_visit_asks_the_network_for_its_data_only(page, sid)
+    repeat_visit_asks_the_network_for_its_data_only(
+        page, f"/review/session.html?id={sid}", "#results-section .js-plotly-plot .main-svg",
+        {f"/api/v1/review/sessions/{sid}", f"/api/v1/history/sessions/{sid}"})
 
     # an export link downloads the file (it answered 401 without the token)
     with page.expect_download() as info:
@@ -120,9 +125,21 @@ def test_exports_download_with_the_token_and_pages_open_offline(new_context, see
     page.wait_for_selector(".download-status.error")
     assert "sign in again" in page.inner_text(".download-status.error").lower()
 
-    # offline after one visit: the history page and the session page (plotly too) open
+    # signed in again: the dashboard and its report, too, ask the network for their data only
     sign_in(page, "/review/index.html", seeded.supervisor)
     assert page.evaluate(SMALL) == []
+    q = f"instrument_id={seeded.instrument_id}"
+    history = {f"/api/v1/history/{name}?{q}" for name in ("summary", "pointing", "personal-equation",
+                                                          "campaigns", "expiry")}
+    repeat_visit_asks_the_network_for_its_data_only(  # the dashboard, one instrument picked
+        page, f"/review/index.html?{q}", "#view .js-plotly-plot .main-svg",
+        {"/api/v1/history/facets", "/api/v1/auth/me", *history})
+    repeat_visit_asks_the_network_for_its_data_only(  # and its printable report
+        page, f"/review/report.html?{q}", "#report .js-plotly-plot .main-svg", history)
+
+    # offline after one visit: the history page and the session page (plotly too) open
+    page.goto("/review/index.html")
+    page.wait_for_selector("body[data-ready='1']", timeout=60_000)
     ctx.set_offline(True)
     page.reload()
     wait_js(page, "typeof window.Plotly === 'object'")

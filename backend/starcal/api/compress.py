@@ -1,9 +1,9 @@
 """gzip for every answer worth compressing, except the two that carry a secret (ASGI middleware).
 
 The review pages' history answers are the sizeable part of a visit over a slow site link
-(issue 13): one instrument's personal-equation history is ~0.3 MB of JSON for 5,000 sessions,
-all instruments' pointing history ~1.4 MB (≈ 6 s at 2 Mbit/s), and JSON of repeated keys and
-numbers shrinks 5–8× (bench/review_dashboard_load.py). One rule for every route: Starlette's
+(issue 13): on 5,000 sessions one instrument's five history answers are ~250 kB of JSON (1 s
+at 2 Mbit/s), all instruments' pointing history 1.37 MB (5.5 s), and JSON of repeated keys and
+numbers shrinks ~6× (bench/review_dashboard_load.py). One rule for every route: Starlette's
 ``GZipMiddleware`` compresses an answer of at least :data:`MINIMUM_SIZE` bytes for a client
 whose ``Accept-Encoding`` names gzip (``Content-Encoding: gzip``; ``Vary: Accept-Encoding`` on
 every answer that size, compressed or not), streamed answers chunk by chunk (CSV and JSON
@@ -19,9 +19,11 @@ a sign-in, a new station key). Compression beside input an attacker chooses lets
 read a secret from answer sizes (BREACH); no other answer carries one — the bearer token and
 the station key travel in request headers only.
 
-:data:`COMPRESSLEVEL` was chosen by measuring (bench/review_dashboard_load.py on the 1.4 MB
-answer): level 1 costs ~5 ms of CPU and sends ~15 % more than level 6 (~16 ms); levels 7–9
-save < 1 % more for 2–5× the CPU. On a 2 Mbit/s link the bytes weigh far more than the CPU.
+:data:`COMPRESSLEVEL` was chosen by measuring (bench/review_dashboard_load.py, zlib on the
+1.37 MB answer, best of 5): level 1 sends 284 kB for ~8 ms of CPU, level 6 226 kB for ~26 ms,
+level 9 218 kB for ~52 ms. From 1 to 6 the 58 kB saved are 0.23 s at 2 Mbit/s for 18 ms of
+CPU; from 6 to 9 the 8 kB saved (30 ms on the link) cost twice the CPU. Answers of 128 kB or
+more are compressed in a worker thread (Starlette), so the event loop does not wait.
 """
 
 from __future__ import annotations

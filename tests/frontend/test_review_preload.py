@@ -1,8 +1,10 @@
 """The review and admin pages open from the service worker's cache alone: every file they load
 (scripts, their static and dynamic imports, styles, icons) is in frontend/sw.js's SHELL or
-REVIEW list, so a repeat visit asks the network for its data only; and the session review page
-asks for its data before anything else (review/early.js), not after plotly.js and the module
-graph (issue 13: repeat visit <= 1 s at 150 ms round trip)."""
+REVIEW list, so a repeat visit asks the network for its data only; and the review pages with
+data (session, history dashboard, report) ask for it before anything else (review/early.js,
+their first script), not after plotly.js and the module graph (issue 13: repeat visit <= 1 s
+at 150 ms round trip): early.js, run in node, asks exactly the URLs each page asks first, for
+every shape of query string the pages take."""
 
 from __future__ import annotations
 

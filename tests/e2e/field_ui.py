@@ -159,3 +159,14 @@ def register_site(api_client, site_name: str, tag: str) -> tuple[dict, dict, dic
     for row in (site, bp, inst):
         assert "id" in row, row
     return site, bp, inst
+
+
+def reload_offline(ctx, page) -> None:
+    """Offline after one visit: the network off, the field app reloaded from the service
+    worker, ready, saying it is offline, with the kept register lists in its pickers."""
+    wait_js(page, "navigator.serviceWorker && navigator.serviceWorker.controller !== null")
+    ctx.set_offline(True)
+    page.reload()
+    page.wait_for_selector("body[data-ready=true]")
+    page.wait_for_selector("#net-status[data-online=false]")
+    wait_js(page, "Number(document.body.dataset.registry || 0) > 0")

@@ -8,7 +8,7 @@ import uuid
 
 import pytest
 from e2e_support import wait_js
-from field_ui import METEO, TRUE_SITE, login, register_site
+from field_ui import METEO, TRUE_SITE, login, register_site, reload_offline
 from review_seed import sign_in
 
 pytestmark = pytest.mark.browser
@@ -43,12 +43,7 @@ def test_session_from_a_registered_site_is_named_on_the_review_pages(new_context
     page.wait_for_selector(f"#setup-site option[value='{site['id']}']", state="attached")
 
     # offline after one visit: the kept lists fill the pickers
-    wait_js(page, "navigator.serviceWorker && navigator.serviceWorker.controller !== null")
-    ctx.set_offline(True)
-    page.reload()
-    page.wait_for_selector("body[data-ready=true]")
-    page.wait_for_selector("#net-status[data-online=false]")
-    wait_js(page, "Number(document.body.dataset.registry || 0) > 0")
+    reload_offline(ctx, page)
     assert str(site["id"]) in options(page, "#setup-site")
     assert str(inst["id"]) in options(page, "#setup-instrument")
     ctx.set_offline(False)

@@ -27,6 +27,7 @@ from field_ui import (
     login,
     open_observe,
     register_site,
+    reload_offline,
     saves,
 )
 from phone_ui import FIELD_SMALL, LOOKS, PHONE, fits, on_screen, phone, shoot
@@ -288,12 +289,7 @@ def test_phone_registered_pickers_offline_and_the_session_syncs_by_id(new_contex
     _ready(page, look, test_output)
     page.wait_for_selector(f"#setup-site option[value='{site['id']}']", state="attached")
     # offline after one visit: the app and the kept lists open without the network
-    wait_js(page, "navigator.serviceWorker && navigator.serviceWorker.controller !== null")
-    ctx.set_offline(True)
-    page.reload()
-    page.wait_for_selector("body[data-ready=true]")
-    page.wait_for_selector("#net-status[data-online=false]")
-    wait_js(page, "Number(document.body.dataset.registry || 0) > 0")
+    reload_offline(ctx, page)
     if look.night:
         page.wait_for_selector("html.night body.night")  # kept across the reload
     page.select_option("#setup-method", "arc_length")

@@ -66,6 +66,14 @@ export function openForm(slot, { prefix, path, specs, record = null, validate, s
   return form;
 }
 
+/** The section's status line (``#status-<key>``, in the freshly drawn section): ``text``, and
+ *  the id of the record it speaks of (``data-id``). */
+export function announce(key, text, id) {
+  const msg = /** @type {HTMLElement} */ (document.getElementById(`status-${key}`));
+  msg.textContent = text;
+  msg.dataset.id = String(id);
+}
+
 /** An "Edit" button of a row (class ``edit``, ``data-id``): ``onclick`` opens its form. */
 export function editButton(id, onclick) {
   return el("button", { type: "button", class: "secondary edit", dataset: { id: String(id) }, onclick }, t("admin.edit"));
@@ -89,9 +97,7 @@ export async function renderRegister(section, res, ctx) {
     validate: res.validate,
     saved: async (saved) => {
       await renderRegister(section, res, ctx); // a fresh section: the form and old status go
-      const msg = document.getElementById(`status-${res.key}`);
-      msg.textContent = record ? t("admin.saved") : t("admin.created", { id: saved.id });
-      msg.dataset.id = String(saved.id);
+      announce(res.key, record ? t("admin.saved") : t("admin.created", { id: saved.id }), saved.id);
       if (res.after) await res.after(saved, ctx);
     },
   });
@@ -108,9 +114,7 @@ export async function renderRegister(section, res, ctx) {
       mayDelete ? " " : null,
       mayDelete ? deleteButton(`${res.path}/${row.id}`, row.id, async () => {
         await renderRegister(section, res, ctx);
-        const msg = document.getElementById(`status-${res.key}`);
-        msg.textContent = t("admin.deleted", { id: row.id });
-        msg.dataset.id = String(row.id);
+        announce(res.key, t("admin.deleted", { id: row.id }), row.id);
       }) : null) : null));
   put(section, 
     el("div", { class: "section-head" }, el("h2", {}, t(res.title)),

@@ -4,7 +4,7 @@
 // deleting an unused one are a supervisor's; putting an earlier IERS
 // upload back in use is an admin's (POST /api/v1/eop/{id}/activate).
 import { api, el, t } from "../review/common.js";
-import { deleteButton, editButton, openForm } from "./crud.js";
+import { announce, deleteButton, editButton, openForm } from "./crud.js";
 import { buildForm } from "./forms.js";
 import { problems } from "./servererrors.js";
 import { enumText, mjdDate, put, utc } from "./show.js";
@@ -49,9 +49,7 @@ export async function renderCatalogs(section, ctx) {
         if (values.description) body.description = values.description;
         const row = await api("/api/v1/catalogs", { method: "POST", body });
         await renderCatalogs(section, ctx);
-        const msg = document.getElementById("status-catalogs");
-        msg.textContent = t("admin.catalogs.uploaded", { name: row.name, n: row.n_stars });
-        msg.dataset.id = String(row.id);
+        announce("catalogs", t("admin.catalogs.uploaded", { name: row.name, n: row.n_stars }), row.id);
       },
     });
     const file = form.querySelector("#f-catalogs-content");
@@ -67,9 +65,7 @@ export async function renderCatalogs(section, ctx) {
   const may = ctx.role !== "observer";
   const done = async (key, r) => {
     await renderCatalogs(section, ctx);
-    const msg = document.getElementById("status-catalogs");
-    msg.textContent = t(key, { name: r.name, id: r.id });
-    msg.dataset.id = String(r.id);
+    announce("catalogs", t(key, { name: r.name, id: r.id }), r.id);
   };
   // Edit: the name and description (PATCH sends only what changed; a taken name is refused at the field)
   const edit = (r) => editButton(r.id, () => openForm(slot, {
@@ -130,9 +126,7 @@ export async function renderEop(section, ctx) {
         const body = { filename: values.filename || "finals2000A.data", content: await values.content.text() };
         const row = await api("/api/v1/eop", { method: "POST", body });
         await renderEop(section, ctx);
-        const msg = document.getElementById("status-eop");
-        msg.textContent = t("admin.eop.uploaded", { id: row.id });
-        msg.dataset.id = String(row.id);
+        announce("eop", t("admin.eop.uploaded", { id: row.id }), row.id);
       },
     });
     const file = form.querySelector("#f-eop-content");
@@ -150,9 +144,7 @@ export async function renderEop(section, ctx) {
       try {
         await api(`/api/v1/eop/${row.id}/activate`, { method: "POST" });
         await renderEop(section, ctx);
-        const msg = document.getElementById("status-eop");
-        msg.textContent = t("admin.eop.activated", { id: row.id });
-        msg.dataset.id = String(row.id);
+        announce("eop", t("admin.eop.activated", { id: row.id }), row.id);
       } catch (err) {
         b.disabled = false;
         b.after(el("span", { class: "error", role: "alert" }, err.status === 403 ? t("admin.forbidden") : err.message));
